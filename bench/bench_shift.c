@@ -6,10 +6,15 @@
  * successor at the start and adding it to the set. RK4, h = 0.01 s, 10 000 steps,
  * SHIFT semantics. Prints per N:
  *   shift n=N component_steps_per_s=... capi_component_steps_per_s=... ratio=...
+ *   bytecode_component_steps_per_s=... (the same program in the interpreter)
  *   allocs_in_steps=... (allocations of the SHIFT world inside continuous steps, where
  *   the flows run) ...
+ * component_steps_per_s is the program lowered with native code (ms_shift_lower_options
+ * .native: translated to C and built by the system compiler, native_build_s its wall
+ * time); the run checks that both give the same state bits (same_bits=1).
  * Rates are per CPU second of this process. */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -218,8 +223,17 @@ static ms_world_def world_def(void) {
   return d;
 }
 
-static void run(long n, long steps, const capi *k) {
-  /* SHIFT */
+typedef struct shift_run {
+  double cpu_s, build_s;
+  long allocs, transitions;
+  size_t alive;
+  uint64_t hash;
+  int codes, native;
+} shift_run;
+
+/* The SHIFT program for n vehicles, lowered (to bytecode, or native code) and run. */
+static shift_run run_shift(long n, long steps, int native) {
+  shift_run R = {0};
   char *src = malloc(strlen(src_fmt) + 64);
   sprintf(src, src_fmt, n, n, n, n - 1);
   ms_shift_options o = ms_shift_options_default();
@@ -229,29 +243,37 @@ static void run(long n, long steps, const capi *k) {
     fprintf(stderr, "bench_shift: %s\n", err.message);
     exit(1);
   }
+  ms_shift_lower_options lo = ms_shift_lower_options_default();
+  lo.native = native;
   ms_shift_model *sm = NULL;
-  if (ms_shift_lower(p, NULL, &sm, &err) != MS_OK) {
+  if (ms_shift_lower(p, &lo, &sm, &err) != MS_OK) {
     fprintf(stderr, "bench_shift: %s\n", err.message);
     exit(1);
   }
+  R.codes = ms_shift_model_code_count(sm, &R.native, &R.build_s);
   ms_world_def d = world_def();
   ms_world *w = ms_world_create(ms_shift_model_kernel(sm), &d, &err);
   if (!w) {
     fprintf(stderr, "bench_shift: %s\n", err.message);
     exit(1);
   }
-  long tr_s = 0, tr_c = 0;
   ms_bench_allocs = 0;
-  double cpu_s = timed(w, steps, &tr_s);
-  long allocs = ms_bench_allocs;
-  size_t alive_s = ms_world_count(w, ms_shift_model_type(sm, "Veh"));
+  R.cpu_s = timed(w, steps, &R.transitions);
+  R.allocs = ms_bench_allocs;
+  R.alive = ms_world_count(w, ms_shift_model_type(sm, "Veh"));
+  R.hash = ms_world_hash(w);
   ms_world_free(w);
   ms_shift_model_free(sm);
   ms_shift_program_free(p);
   free(src);
+  return R;
+}
 
-  /* C API: the same initial fleet */
-  w = ms_world_create(k->m, &d, &err);
+/* The C API model with the SHIFT program's initial fleet, run; CPU seconds. */
+static double run_capi(long n, long steps, const capi *k, long *tr_c, size_t *alive_c) {
+  ms_world_def d = world_def();
+  ms_error err;
+  ms_world *w = ms_world_create(k->m, &d, &err);
   ms_cid ctl;
   ms_world_create_component(w, k->ctl, &ctl);
   for (long i = 0; i < n; i++) { /* the order of the SHIFT set former */
@@ -263,14 +285,47 @@ static void run(long n, long steps, const capi *k) {
     ms_world_set(w, v, k->next, 1000.0 * (double)i / (double)n + 150);
     ms_world_set_add(w, ctl, k->fleet, v);
   }
-  double cpu_c = timed(w, steps, &tr_c);
-  size_t alive_c = ms_world_count(w, k->veh);
+  double cpu_c = timed(w, steps, tr_c);
+  *alive_c = ms_world_count(w, k->veh);
   ms_world_free(w);
-  double rs = (double)n * (double)steps / cpu_s, rc = (double)n * (double)steps / cpu_c;
+  return cpu_c;
+}
+
+/* Each rate is the best of `reps` runs, native and C API runs alternating: the machine
+ * is shared, and the fastest run is the one least disturbed. MS_BENCH_SHIFT_ONLY=native
+ * (or bytecode, capi) runs that one alone, for profiling. */
+static void run(long n, long steps, int reps, const capi *k) {
+  const char *only = getenv("MS_BENCH_SHIFT_ONLY");
+  if (only && *only) {
+    long tr;
+    size_t alive;
+    double s = !strcmp(only, "capi") ? run_capi(n, steps, k, &tr, &alive)
+                                      : run_shift(n, steps, !strcmp(only, "native")).cpu_s;
+    printf("shift n=%ld %s_component_steps_per_s=%.3g\n", n, only, (double)n * (double)steps / s);
+    return;
+  }
+  shift_run nat = {0}, byt = run_shift(n, steps, 0);
+  double cpu_c = 0;
+  long tr_c = 0;
+  size_t alive_c = 0;
+  for (int r = 0; r < reps; r++) {
+    shift_run x = run_shift(n, steps, 1);
+    if (x.hash != byt.hash || x.transitions != byt.transitions) {
+      fprintf(stderr, "bench_shift: native and bytecode runs differ\n");
+      exit(1);
+    }
+    if (r == 0 || x.cpu_s < nat.cpu_s) nat = x;
+    double c = run_capi(n, steps, k, &tr_c, &alive_c);
+    if (r == 0 || c < cpu_c) cpu_c = c;
+  }
+  double rs = (double)n * (double)steps / nat.cpu_s, rb = (double)n * (double)steps / byt.cpu_s,
+         rc = (double)n * (double)steps / cpu_c;
   printf("shift n=%ld component_steps_per_s=%.3g capi_component_steps_per_s=%.3g ratio=%.2f "
-         "allocs_in_steps=%ld transitions=%ld capi_transitions=%ld alive=%zu capi_alive=%zu "
-         "cpu_s=%.2f capi_cpu_s=%.2f\n",
-         n, rs, rc, rc / rs, allocs, tr_s, tr_c, alive_s, alive_c, cpu_s, cpu_c);
+         "bytecode_component_steps_per_s=%.3g bytecode_ratio=%.2f native_codes=%d/%d "
+         "native_build_s=%.2f allocs_in_steps=%ld transitions=%ld capi_transitions=%ld "
+         "alive=%zu capi_alive=%zu same_bits=%d\n",
+         n, rs, rc, rc / rs, rb, rc / rb, nat.native, nat.codes, nat.build_s, byt.allocs,
+         nat.transitions, tr_c, nat.alive, alive_c, nat.hash == byt.hash);
   fflush(stdout);
 }
 
@@ -281,7 +336,7 @@ int main(int argc, char **argv) {
   long steps = argc > 2 ? atol(argv[2]) : 10000;
   const long ns[2] = {1000, 10000};
   for (int i = 0; i < 2; i++)
-    if (!only || ns[i] == only) run(ns[i], steps, &k);
+    if (!only || ns[i] == only) run(ns[i], steps, ns[i] > 1000 ? 2 : 3, &k);
   ms_model_free(k.m);
   return 0;
 }

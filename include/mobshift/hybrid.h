@@ -152,7 +152,12 @@ int ms_type_event_count(const ms_type *t);
 const char *ms_type_event_name(const ms_type *t, int event);
 ms_event_kind ms_type_event_kind(const ms_type *t, int event);
 
-/* Modes: the first added is the initial mode. */
+/* Modes: the first added is the initial mode.
+ * Callbacks (flows, algebraic definitions, invariants, guards, actions, indicators) are
+ * set while the model is built; after ms_model_finalize one that is set may still be
+ * replaced by another of the same kind (not added or removed; an indicator keeps its
+ * direction, an algebraic definition its variable), before any world is created from
+ * the model: the SHIFT lowering swaps its interpreted callbacks for compiled ones so. */
 int ms_type_add_mode(ms_type *t, const char *name);
 int ms_type_find_mode(const ms_type *t, const char *name);
 const char *ms_type_mode_name(const ms_type *t, int mode);
@@ -340,6 +345,21 @@ double ms_get(ms_eval *ev, ms_cid c, int var);
 /* The same for the running component itself (no handle check: the fast path of
  * flows and guards reading their own variables). */
 double ms_get_own(ms_eval *ev, int var);
+/* Direct reads, for generated code (the SHIFT lowering's native code): inside a flow,
+ * guard, invariant or indicator, the running component's own values are at
+ * ms_eval_own_of(ev)->x[slot] (continuous, at the stage being evaluated) and ->d[slot]
+ * (discrete numbers), for the variables ms_type_var_direct reports; elsewhere (actions,
+ * setups, algebraic definitions) both pointers may be NULL or stale: use ms_get_own. */
+typedef struct ms_eval_own {
+  const double *x;
+  const double *d;
+} ms_eval_own;
+static inline const ms_eval_own *ms_eval_own_of(const ms_eval *ev) {
+  return (const ms_eval_own *)(const void *)ev; /* the first member of every ms_eval */
+}
+/* After finalisation: 1 when var is read at ms_eval_own_of(ev)->x[*slot], 2 at ->d[*slot],
+ * 0 when it must be read with ms_get_own (inputs, algebraic definitions, non-numbers). */
+int ms_type_var_direct(const ms_type *t, int var, int *slot);
 ms_cid ms_get_link(ms_eval *ev, ms_cid c, int var);
 size_t ms_set_size(ms_eval *ev, ms_cid c, int var);
 ms_cid ms_set_member(ms_eval *ev, ms_cid c, int var, size_t i);

@@ -110,6 +110,13 @@ typedef struct ms_shift_lower_options {
    * lowered program; one model serves one lowering, and after a failed lowering it
    * holds a part of the program and is only fit to be freed. */
   ms_model *natives;
+  /* 1: translate flows, guards and actions to C, build them with the system C compiler
+   * and run the machine code (as the 1998 SHIFT compiler did); the results are the
+   * same bits as the bytecode's. Code using temporary sets or arrays, external calls
+   * or connections stays in the bytecode. A missing or failing compiler fails the
+   * lowering with its first message. */
+  int native;
+  const char *cc; /* the compiler command; NULL: $MS_SHIFT_CC, else "cc" */
 } ms_shift_lower_options;
 
 /* No libraries, MS_SEM_SHIFT, no natives. */
@@ -122,6 +129,9 @@ ms_status ms_shift_lower(const ms_shift_program *p, const ms_shift_lower_options
                          ms_shift_model **out, ms_error *err);
 /* The finalised kernel model (opt->natives when one was given). */
 const ms_model *ms_shift_model_kernel(const ms_shift_model *sm);
+/* Code objects (flows, guards, actions, ...) of the lowered program, and how many of
+ * them run as native code; *build_s (may be NULL) the compiler's wall time. */
+int ms_shift_model_code_count(const ms_shift_model *sm, int *native, double *build_s);
 /* Kernel type of SHIFT type `name`, or NULL. */
 const ms_type *ms_shift_model_type(const ms_shift_model *sm, const char *name);
 void ms_shift_model_free(ms_shift_model *sm);

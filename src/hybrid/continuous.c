@@ -64,6 +64,8 @@ static ms_status rk4_stage(ms_world *w, int s, double t0, double h) {
     k[0] = k[1] = k[2] = k[3] = 0.0;                                 \
     for (uint32_t j = 4; j < n; j++) k[j] = 0.0;                     \
     ev.self = a->slot;                                               \
+    ev.own.x = in + o;                                               \
+    ev.own.d = w->d + w->comps[a->slot].off[HY_CAT_D];               \
     if (a->fn(&ev, in + o, k, a->user) < 0 || w->status != MS_OK)    \
       return flow_failed(w, a->slot, ev.t);                          \
     if (n == 4) {                                                    \
@@ -118,7 +120,7 @@ static ms_status indicator_value(ms_world *w, const hy_indicator *in, double t, 
   ms_eval ev;
   hy_eval_init(&ev, w, HY_PH_GUARD, NULL);
   ev.t = t;
-  ev.self = in->slot;
+  hy_eval_own(&ev, in->slot);
   double v = 0.0;
   if (tr->ind(&ev, &v, tr->ind_user) < 0 || w->status != MS_OK) {
     if (w->status != MS_OK) return w->status;
@@ -281,7 +283,7 @@ ms_status hy_check_invariants(ms_world *w) {
     if (!p->alive || !p->type->has_invariant) continue;
     const hy_mode *md = &p->type->modes[p->mode];
     if (!md->inv) continue;
-    ev.self = slot;
+    hy_eval_own(&ev, slot);
     int r = md->inv(&ev, md->inv_user);
     if (w->status != MS_OK) return w->status;
     if (r < 0) {

@@ -160,7 +160,7 @@ static int eval_guard(ms_world *w, uint32_t slot, int tr_index, hy_entry *entry)
   const hy_trans *tr = trans_of(w, slot, tr_index);
   ms_eval ev;
   hy_eval_init(&ev, w, HY_PH_GUARD, NULL);
-  ev.self = slot;
+  hy_eval_own(&ev, slot);
   ev.entry = entry;
   int r = tr->guard(&ev, tr->guard_user);
   if (w->status != MS_OK) return w->status;

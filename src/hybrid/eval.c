@@ -19,6 +19,8 @@ void hy_bump_stamp(ms_world *w) {
 }
 
 void hy_eval_init(ms_eval *ev, ms_world *w, int phase, double *xs) {
+  ev->own.x = NULL;
+  ev->own.d = NULL;
   ev->w = w;
   ev->t = w->t;
   ev->xs = xs;
@@ -30,6 +32,21 @@ void hy_eval_init(ms_eval *ev, ms_world *w, int phase, double *xs) {
 }
 
 static inline double *ev_x(const ms_eval *ev) { return ev->xs ? ev->xs : ev->w->x; }
+
+void hy_eval_own(ms_eval *ev, uint32_t slot) {
+  const hy_comp *p = &ev->w->comps[slot];
+  ev->self = slot;
+  ev->own.x = ev_x(ev) + p->off[HY_CAT_X];
+  ev->own.d = ev->w->d + p->off[HY_CAT_D];
+}
+
+int ms_type_var_direct(const ms_type *t, int var, int *slot) {
+  if (!t || !t->rd || var < 0 || var >= t->nvars || (t->rd[var] & HY_RD_SLOW)) return 0;
+  const uint32_t cat = t->rd[var] >> HY_RD_CAT_SHIFT;
+  if (cat != HY_CAT_X && cat != HY_CAT_D) return 0;
+  if (slot) *slot = (int)(t->rd[var] & HY_RD_SLOT_MASK);
+  return cat == HY_CAT_X ? 1 : 2;
+}
 
 static double eval_fail(ms_eval *ev, ms_status st, uint32_t slot, int var) {
   char a[96], b[96];

@@ -239,6 +239,7 @@ typedef struct hy_csv {
 } hy_csv;
 
 struct ms_eval {
+  ms_eval_own own;  /* first: ms_eval_own_of (hybrid.h); set by hy_eval_own */
   ms_world *w;
   double t;
   double *xs;       /* continuous values of the stage being evaluated (all components) */
@@ -375,6 +376,9 @@ ms_status hy_grow(void **p, size_t *cap, size_t need, size_t elem);
 
 /* eval.c */
 void hy_eval_init(ms_eval *ev, ms_world *w, int phase, double *xs);
+/* Makes slot the running component and points ev->own at its values (flows, guards,
+ * invariants, indicators: no storage moves while they run). */
+void hy_eval_own(ms_eval *ev, uint32_t slot);
 double hy_read_num(ms_eval *ev, uint32_t slot, int var);
 ms_status hy_apply_writes(ms_world *w);
 void hy_bump_stamp(ms_world *w);

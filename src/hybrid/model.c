@@ -301,8 +301,28 @@ static hy_mode *mode_of(ms_type *t, int mode) {
   return &t->modes[mode];
 }
 
+/* A finalised type's callback may be replaced by another (not added or removed): the
+ * structure finalisation derived stays valid. had/has: the old and new are set. */
+static int swappable(const ms_type *t, int had, int has) {
+  return t && t->model->finalized && had && has;
+}
+
+static hy_mode *mode_cb(ms_type *t, int mode, int which, int has) {
+  if (!t || mode < 0 || mode >= t->nmodes) return NULL;
+  hy_mode *md = &t->modes[mode];
+  int had = which == 0 ? md->flow != NULL : md->inv != NULL;
+  return editable(t) || swappable(t, had, has) ? md : NULL;
+}
+
+static hy_trans *trans_cb(ms_type *t, int tr, int which, int has) {
+  if (!t || tr < 0 || tr >= t->ntrans) return NULL;
+  hy_trans *x = &t->trans[tr];
+  int had = which == 0 ? x->guard != NULL : which == 1 ? x->action != NULL : x->ind != NULL;
+  return editable(t) || swappable(t, had, has) ? x : NULL;
+}
+
 ms_status ms_mode_set_flow(ms_type *t, int mode, ms_flow_fn fn, void *user) {
-  hy_mode *md = mode_of(t, mode);
+  hy_mode *md = mode_cb(t, mode, 0, fn != NULL);
   if (!md) return MS_ERR_ARG;
   md->flow = fn;
   md->flow_user = user;
@@ -310,6 +330,16 @@ ms_status ms_mode_set_flow(ms_type *t, int mode, ms_flow_fn fn, void *user) {
 }
 
 ms_status ms_mode_add_algebraic(ms_type *t, int mode, int var, ms_alg_fn fn, void *user) {
+  if (t && t->model->finalized && fn && mode >= 0 && mode < t->nmodes) {
+    hy_mode *m = &t->modes[mode]; /* finalised: only an existing definition is replaced */
+    for (int i = 0; i < m->nalg; i++)
+      if (m->alg[i].var == var) {
+        m->alg[i].fn = fn;
+        m->alg[i].user = user;
+        return MS_OK;
+      }
+    return MS_ERR_ARG;
+  }
   hy_mode *md = mode_of(t, mode);
   if (!md || !fn || var < 0 || var >= t->nvars) return MS_ERR_ARG;
   if (t->vars[var].kind != MS_VAR_NUMBER)
@@ -332,7 +362,7 @@ ms_status ms_mode_add_algebraic(ms_type *t, int mode, int var, ms_alg_fn fn, voi
 }
 
 ms_status ms_mode_set_invariant(ms_type *t, int mode, ms_guard_fn fn, void *user) {
-  hy_mode *md = mode_of(t, mode);
+  hy_mode *md = mode_cb(t, mode, 1, fn != NULL);
   if (!md) return MS_ERR_ARG;
   md->inv = fn;
   md->inv_user = user;
@@ -404,7 +434,7 @@ ms_status ms_trans_set_temps(ms_type *t, int tr, int n) {
 }
 
 ms_status ms_trans_set_guard(ms_type *t, int tr, ms_guard_fn fn, void *user) {
-  hy_trans *x = trans_of(t, tr);
+  hy_trans *x = trans_cb(t, tr, 0, fn != NULL);
   if (!x) return MS_ERR_ARG;
   x->guard = fn;
   x->guard_user = user;
@@ -412,7 +442,7 @@ ms_status ms_trans_set_guard(ms_type *t, int tr, ms_guard_fn fn, void *user) {
 }
 
 ms_status ms_trans_set_action(ms_type *t, int tr, ms_action_fn fn, void *user) {
-  hy_trans *x = trans_of(t, tr);
+  hy_trans *x = trans_cb(t, tr, 1, fn != NULL);
   if (!x) return MS_ERR_ARG;
   x->action = fn;
   x->action_user = user;
@@ -421,8 +451,9 @@ ms_status ms_trans_set_action(ms_type *t, int tr, ms_action_fn fn, void *user) {
 
 ms_status ms_trans_set_indicator(ms_type *t, int tr, ms_indicator_fn fn, void *user,
                                  ms_crossing direction) {
-  hy_trans *x = trans_of(t, tr);
+  hy_trans *x = trans_cb(t, tr, 2, fn != NULL);
   if (!x || direction > MS_CROSS_EITHER) return MS_ERR_ARG;
+  if (!editable(t) && direction != x->dir) return MS_ERR_ARG;
   x->ind = fn;
   x->ind_user = user;
   x->dir = direction;

@@ -12,6 +12,7 @@
 #include <mobshift/shift.h>
 
 #include "shift/front.h"
+#include "shift/native.h"
 #include "shift/vm.h"
 
 ms_shift_lower_options ms_shift_lower_options_default(void) {
@@ -23,8 +24,12 @@ ms_shift_lower_options ms_shift_lower_options_default(void) {
 
 /* ------------------------------------------------------------- callbacks -- */
 
+/* Native code runs without vm_exec and without looking up self (it is the running
+ * component). */
 static int cb_flow(ms_eval *ev, const double *x, double *dxdt, void *user) {
-  return vm_exec(user, ev, ms_self(ev), x, dxdt, NULL) < 0 ? -1 : 0;
+  const vm_code *c = user;
+  if (c->native) return c->native(c, ev, NULL, x, dxdt, NULL) < 0 ? -1 : 0;
+  return vm_exec(c, ev, ms_self(ev), x, dxdt, NULL) < 0 ? -1 : 0;
 }
 
 static int cb_alg(ms_eval *ev, double *value, void *user) {
@@ -35,7 +40,9 @@ static int cb_alg(ms_eval *ev, double *value, void *user) {
 }
 
 static int cb_guard(ms_eval *ev, void *user) {
-  return vm_exec(user, ev, ms_self(ev), NULL, NULL, NULL);
+  const vm_code *c = user;
+  if (c->native) return c->native(c, ev, NULL, NULL, NULL, NULL);
+  return vm_exec(c, ev, ms_self(ev), NULL, NULL, NULL);
 }
 
 static int cb_ind(ms_eval *ev, double *value, void *user) {
@@ -46,7 +53,22 @@ static int cb_ind(ms_eval *ev, double *value, void *user) {
 }
 
 static int cb_action(ms_eval *ev, void *user) {
-  return vm_exec(user, ev, ms_self(ev), NULL, NULL, NULL) < 0 ? -1 : 0;
+  const vm_code *c = user;
+  if (c->native) return c->native(c, ev, NULL, NULL, NULL, NULL) < 0 ? -1 : 0;
+  return vm_exec(c, ev, ms_self(ev), NULL, NULL, NULL) < 0 ? -1 : 0;
+}
+
+/* Notes that kernel callback (kind, kt, index) runs code c, for native code to replace
+ * (native.c). Out of memory only loses the replacement. */
+static void bound(ms_shift_model *rt, vm_code *c, int kind, ms_type *kt, int index, int var) {
+  if (rt->nkbinds == rt->capkbinds) {
+    int cap = rt->capkbinds ? 2 * rt->capkbinds : 64;
+    vm_bind *nb = realloc(rt->kbinds, (size_t)cap * sizeof *nb);
+    if (!nb) return;
+    rt->kbinds = nb;
+    rt->capkbinds = cap;
+  }
+  rt->kbinds[rt->nkbinds++] = (vm_bind){kind, kt, index, var, c};
 }
 
 /* ----------------------------------------------------------------- build -- */
@@ -291,6 +313,7 @@ static ms_status lower_mode_eqs(lw *L, sh_typedef *td, ms_type *kt, const sh_mod
       TRY(vm_compile_value(c, td, md, q->rhs, nf, L->err));
       if (ms_mode_add_algebraic(kt, kmode, sh_kvar(L->rt, q->var), cb_alg, c) != MS_OK)
         return kfail(L, td->name);
+      bound(L->rt, c, VM_BIND_ALG, kt, kmode, sh_kvar(L->rt, q->var));
     }
   }
   if (ndiff && !md->stop) {
@@ -298,12 +321,14 @@ static ms_status lower_mode_eqs(lw *L, sh_typedef *td, ms_type *kt, const sh_mod
     if (!c) return MS_ERR_NOMEM;
     TRY(vm_compile_flow(c, td, md, L->err));
     if (ms_mode_set_flow(kt, kmode, cb_flow, c) != MS_OK) return kfail(L, td->name);
+    bound(L->rt, c, VM_BIND_FLOW, kt, kmode, -1);
   }
   if (md->invariant) {
     vm_code *c = code(L, td, "invariant of mode %s%s", md->name, NULL, md->invariant->loc);
     if (!c) return MS_ERR_NOMEM;
     TRY(vm_compile_value(c, td, md, md->invariant, nf, L->err));
     if (ms_mode_set_invariant(kt, kmode, cb_guard, c) != MS_OK) return kfail(L, td->name);
+    bound(L->rt, c, VM_BIND_INV, kt, kmode, -1);
   }
   return MS_OK;
 }
@@ -385,10 +410,14 @@ static ms_status lower_transition(lw *L, sh_typedef *td, ms_type *kt, const sh_t
       if (st != MS_OK) return kfail(L, td->name);
     }
     if (guard && ms_trans_set_guard(kt, k, cb_guard, guard) != MS_OK) return kfail(L, td->name);
-    if (ind && dir > 0 &&
-        ms_trans_set_indicator(kt, k, cb_ind, ind, (ms_crossing)(dir - 1)) != MS_OK)
-      return kfail(L, td->name);
+    if (guard) bound(rt, guard, VM_BIND_GUARD, kt, k, -1);
+    if (ind && dir > 0) {
+      if (ms_trans_set_indicator(kt, k, cb_ind, ind, (ms_crossing)(dir - 1)) != MS_OK)
+        return kfail(L, td->name);
+      bound(rt, ind, VM_BIND_IND, kt, k, dir - 1);
+    }
     if (act && ms_trans_set_action(kt, k, cb_action, act) != MS_OK) return kfail(L, td->name);
+    if (act) bound(rt, act, VM_BIND_ACTION, kt, k, -1);
   }
   return MS_OK;
 }
@@ -652,6 +681,15 @@ ms_status ms_shift_lower(const ms_shift_program *p, const ms_shift_lower_options
   if (st) goto fail;
   for (vm_code *c = rt->codes; c; c = c->next) vm_code_fixup(c);
   rt->setups = sls;
+  if (opt && opt->native) {
+    sh_native_options no = {opt->cc, 0};
+    st = sh_native_build(rt, &no, err);
+    if (st) {
+      free(L.state);
+      ms_shift_model_free(rt);
+      return st;
+    }
+  }
   free(L.state);
   *out = rt;
   return MS_OK;
@@ -668,8 +706,17 @@ const ms_type *ms_shift_model_type(const ms_shift_model *sm, const char *name) {
   return sm ? ms_model_find_type(sm->m, name) : NULL;
 }
 
+int ms_shift_model_code_count(const ms_shift_model *sm, int *native, double *build_s) {
+  int n = 0;
+  for (const vm_code *c = sm ? sm->codes : NULL; c; c = c->next) n++;
+  if (native) *native = sm ? sm->native_count : 0;
+  if (build_s) *build_s = sm ? sm->native_build_s : 0;
+  return n;
+}
+
 void ms_shift_model_free(ms_shift_model *sm) {
   if (!sm) return;
+  sh_native_unload(sm);
   int nt = sm->ast ? sm->ast->types.n : 0;
   for (vm_code *c = sm->codes, *n; c; c = n) {
     n = c->next;
@@ -686,6 +733,7 @@ void ms_shift_model_free(ms_shift_model *sm) {
   free(sm->setups);
   free(sm->fns);
   free(sm->mir);
+  free(sm->kbinds);
   free(sm->dbuf);
   for (int i = 0; i < sm->nlibs; i++) dlclose(sm->libs[i]);
   free(sm->libs);

@@ -7,65 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum {
-  OP_RET,
-  OP_K,      /* d = k[k] */
-  OP_NIL,    /* d = nil */
-  OP_SELF,   /* d = self */
-  OP_GLOB,   /* d = the global component */
-  OP_MOV,    /* d = a */
-  OP_X,      /* d = x[k] (flow: own continuous value at this stage) */
-  OP_GETS,   /* d = own number k (f = 1: may become OP_X) */
-  OP_GET,    /* d = number k of component a (p[b] names the variable) */
-  OP_GETL,   /* d = link k of a */
-  OP_GETSET, /* d = new vector with the members of set k of a */
-  OP_GETARR, /* d = new vector with the elements of array k of a */
-  OP_ADD, OP_SUB, OP_MUL, OP_DIV, OP_POW, OP_NEG, OP_NOT, OP_XOR,
-  OP_EQ, OP_NE, OP_LT, OP_GT, OP_LE, OP_GE,
-  OP_CEQ, OP_CNE, /* component handles */
-  OP_SEQ, OP_SNE, /* sets */
-  OP_JMP,    /* pc = k */
-  OP_JF,     /* if !a: pc = k */
-  OP_JT,     /* if a: pc = k */
-  OP_B1,     /* d = builtin k (a) */
-  OP_B2,     /* d = builtin k (a, b) */
-  OP_RAND,
-  OP_VNEW,   /* d = new empty vector */
-  OP_VPUSH,  /* append a to vector d */
-  OP_VPUSHU, /* append a to vector d unless present */
-  OP_VUNION, OP_VINTER, OP_VDIFF, /* d = a op b (new vector) */
-  OP_VIN,    /* d = a in b */
-  OP_VSIZE,  /* d = size of vector a */
-  OP_IDX,    /* d = a[b] */
-  OP_VFIRST, /* d = a[0], or b when a is empty */
-  OP_VCHOOSE,/* d = a random member of a, or b */
-  OP_VCOMP,  /* d = components(p[k]) */
-  OP_RANGE,  /* d = [a .. b : by r[k] (k < 0: 1)], f = descending */
-  OP_ITER,   /* if r[b] >= size(a): pc = k; else d = a[r[b]++] */
-  OP_CALLF,  /* d = external function k (a .. a+b-1) */
-  OP_STDX,   /* dxdt[k] = a */
-  OP_NARROW, /* d = a when a is a p[k] or nil; else error */
-  OP_CREATE, /* d = create(p[k]) */
-  OP_RUNINIT,/* run code p[k] with self = a */
-  OP_WNUM,   /* ms_set(a, k, b) */
-  OP_WLINK,  /* ms_set_link(a, k, b) */
-  OP_WSETV,  /* set k of a := vector b */
-  OP_WSADD,  /* set k of a +:= b (element) */
-  OP_WSADDV, /* set k of a +:= vector b */
-  OP_WSREM,
-  OP_WSREMV,
-  OP_WARR,   /* array k of a := vector b */
-  OP_WARR1,  /* array k of a, element r[b] := r[d] */
-  OP_CONN,   /* ms_connect(a, k, b, d) */
-  OP_TIE,    /* ms_tie_events(a, k, b, d) */
-  OP_WMIRROR,/* write op d of value b to variable k of every component of p[a] */
-  /* b a constant k[k] (fused at emission): */
-  OP_ADDK, OP_SUBK, OP_MULK, OP_DIVK, OP_RSUBK, OP_RDIVK,
-  OP_LTK, OP_GTK, OP_LEK, OP_GEK, OP_EQK, OP_NEK,
-  /* flows: the last op of an equation writes dxdt[d] (d fixed up to the slot) */
-  OP_GETSD, OP_XD, OP_ADDD, OP_SUBD, OP_MULD, OP_ADDKD, OP_SUBKD, OP_MULKD, OP_RSUBKD,
-  OP_NEGD
-};
 
 /* ------------------------------------------------------------ scratch -- */
 
@@ -104,7 +45,7 @@ static int vhas(const vm_vec *v, vm_val x) {
 
 /* ---------------------------------------------------------- interpreter -- */
 
-static double builtin1(int b, double a) {
+double vm_builtin1(int b, double a) {
   switch (b) {
     case SH_B_EXP: return exp(a);
     case SH_B_LN: return log(a);
@@ -125,7 +66,7 @@ static double builtin1(int b, double a) {
   }
 }
 
-static double builtin2(int b, double a, double c) {
+double vm_builtin2(int b, double a, double c) {
   switch (b) {
     case SH_B_ATAN2: return atan2(a, c);
     case SH_B_POW: return pow(a, c);
@@ -194,7 +135,7 @@ static double call_ext(const sh_ext_fn *f, const vm_val *a, cdp *p, const size_t
 #define VEC(reg) (&rt->scr[(reg).u])
 
 /* Link and set writes shared by the reset ops and the global copies. */
-static ms_status write_ref(ms_eval *ev, ms_shift_model *rt, int op, ms_cid cid, int k, vm_val b) {
+ms_status vm_write_ref(ms_eval *ev, ms_shift_model *rt, int op, ms_cid cid, int k, vm_val b) {
   ms_status st = MS_OK;
   switch (op) {
     case OP_WLINK: return ms_set_link(ev, cid, k, b.c);
@@ -214,8 +155,30 @@ static ms_status write_ref(ms_eval *ev, ms_shift_model *rt, int op, ms_cid cid, 
   }
 }
 
+int vm_fail_at(const vm_code *c, ms_eval *ev, int pc) {
+  const vm_ins *I = &c->ins[pc];
+  switch (I->op) {
+    case OP_GET:
+    case OP_GETL:
+    case OP_GETSET:
+    case OP_GETARR: {
+      const sh_var *v = c->p[I->b];
+      ms_fail(ev, MS_ERR_NIL, "nil link dereferenced reading '%s' in %s", v->name, c->where);
+      break;
+    }
+    case OP_DIV:
+    case OP_RDIVK: ms_fail(ev, MS_ERR_RUNTIME, "division by zero in %s", c->where); break;
+    default:
+      if (I->op >= OP_WNUM && I->op <= OP_WARR1)
+        ms_fail(ev, MS_ERR_NIL, "nil link dereferenced in a reset in %s", c->where);
+      break;
+  }
+  return -1;
+}
+
 int vm_exec(const vm_code *c, ms_eval *ev, ms_cid self, const double *x, double *dxdt,
             vm_val *out) {
+  if (c->native) return c->native(c, ev, &self, x, dxdt, out);
   vm_val r[VM_MAX_REGS];
   ms_shift_model *rt = c->rt;
   int mark = rt->used, rc = 0;
@@ -245,9 +208,7 @@ int vm_exec(const vm_code *c, ms_eval *ev, ms_cid self, const double *x, double 
       case OP_GETARR: {
         ms_cid cid = r[I->a].c;
         if (ms_cid_is_nil(cid) || !ms_world_is_alive(ms_eval_world(ev), cid)) {
-          const sh_var *v = c->p[I->b];
-          ms_fail(ev, MS_ERR_NIL, "nil link dereferenced reading '%s' in %s", v->name, c->where);
-          rc = -1;
+          rc = vm_fail_at(c, ev, (int)(I - ins));
           goto done;
         }
         if (I->op == OP_GET) {
@@ -273,8 +234,7 @@ int vm_exec(const vm_code *c, ms_eval *ev, ms_cid self, const double *x, double 
       case OP_MUL: r[I->d].d = r[I->a].d * r[I->b].d; break;
       case OP_DIV:
         if (r[I->b].d == 0.0) {
-          ms_fail(ev, MS_ERR_RUNTIME, "division by zero in %s", c->where);
-          rc = -1;
+          rc = vm_fail_at(c, ev, (int)(I - ins));
           goto done;
         }
         r[I->d].d = r[I->a].d / r[I->b].d;
@@ -287,8 +247,7 @@ int vm_exec(const vm_code *c, ms_eval *ev, ms_cid self, const double *x, double 
       case OP_RSUBK: r[I->d].d = K[I->k] - r[I->a].d; break;
       case OP_RDIVK:
         if (r[I->a].d == 0.0) {
-          ms_fail(ev, MS_ERR_RUNTIME, "division by zero in %s", c->where);
-          rc = -1;
+          rc = vm_fail_at(c, ev, (int)(I - ins));
           goto done;
         }
         r[I->d].d = K[I->k] / r[I->a].d;
@@ -345,8 +304,8 @@ int vm_exec(const vm_code *c, ms_eval *ev, ms_cid self, const double *x, double 
       case OP_JT:
         if (r[I->a].d != 0.0) I = ins + I->k - 1;
         break;
-      case OP_B1: r[I->d].d = builtin1(I->k, r[I->a].d); break;
-      case OP_B2: r[I->d].d = builtin2(I->k, r[I->a].d, r[I->b].d); break;
+      case OP_B1: r[I->d].d = vm_builtin1(I->k, r[I->a].d); break;
+      case OP_B2: r[I->d].d = vm_builtin2(I->k, r[I->a].d, r[I->b].d); break;
       case OP_RAND: r[I->d].d = ms_random(ev); break;
       case OP_VNEW: {
         int vi = vnew(rt);
@@ -521,8 +480,7 @@ int vm_exec(const vm_code *c, ms_eval *ev, ms_cid self, const double *x, double 
         ms_cid cid = r[I->a].c;
         ms_status st = MS_OK;
         if (ms_cid_is_nil(cid) || !ms_world_is_alive(ms_eval_world(ev), cid)) {
-          ms_fail(ev, MS_ERR_NIL, "nil link dereferenced in a reset in %s", c->where);
-          rc = -1;
+          rc = vm_fail_at(c, ev, (int)(I - ins));
           goto done;
         }
         switch (I->op) {
@@ -532,7 +490,7 @@ int vm_exec(const vm_code *c, ms_eval *ev, ms_cid self, const double *x, double 
           case OP_WSADDV:
           case OP_WSREMV:
           case OP_WSADD:
-          case OP_WSREM: st = write_ref(ev, rt, I->op, cid, I->k, r[I->b]); break;
+          case OP_WSREM: st = vm_write_ref(ev, rt, I->op, cid, I->k, r[I->b]); break;
           case OP_WARR:
           case OP_WARR1: {
             /* copy to plain doubles in a scratch vector used as a buffer */
@@ -576,7 +534,7 @@ int vm_exec(const vm_code *c, ms_eval *ev, ms_cid self, const double *x, double 
         size_t n = ms_components_count(ev, t);
         for (size_t i = 0; i < n; i++) {
           ms_cid cid = ms_components_at(ev, t, i);
-          if (write_ref(ev, rt, I->d, cid, I->k, r[I->b]) != MS_OK) {
+          if (vm_write_ref(ev, rt, I->d, cid, I->k, r[I->b]) != MS_OK) {
             rc = -1;
             goto done;
           }

@@ -48,7 +48,83 @@ typedef struct sh_ext_fn {
   char why[256];  /* fp NULL: why it cannot be called ("file:line:col: message") */
 } sh_ext_fn;
 
+/* Instructions (vm_ins.op). */
+enum {
+  OP_RET,
+  OP_K,      /* d = k[k] */
+  OP_NIL,    /* d = nil */
+  OP_SELF,   /* d = self */
+  OP_GLOB,   /* d = the global component */
+  OP_MOV,    /* d = a */
+  OP_X,      /* d = x[k] (flow: own continuous value at this stage) */
+  OP_GETS,   /* d = own number k (f = 1: may become OP_X) */
+  OP_GET,    /* d = number k of component a (p[b] names the variable) */
+  OP_GETL,   /* d = link k of a */
+  OP_GETSET, /* d = new vector with the members of set k of a */
+  OP_GETARR, /* d = new vector with the elements of array k of a */
+  OP_ADD, OP_SUB, OP_MUL, OP_DIV, OP_POW, OP_NEG, OP_NOT, OP_XOR,
+  OP_EQ, OP_NE, OP_LT, OP_GT, OP_LE, OP_GE,
+  OP_CEQ, OP_CNE, /* component handles */
+  OP_SEQ, OP_SNE, /* sets */
+  OP_JMP,    /* pc = k */
+  OP_JF,     /* if !a: pc = k */
+  OP_JT,     /* if a: pc = k */
+  OP_B1,     /* d = builtin k (a) */
+  OP_B2,     /* d = builtin k (a, b) */
+  OP_RAND,
+  OP_VNEW,   /* d = new empty vector */
+  OP_VPUSH,  /* append a to vector d */
+  OP_VPUSHU, /* append a to vector d unless present */
+  OP_VUNION, OP_VINTER, OP_VDIFF, /* d = a op b (new vector) */
+  OP_VIN,    /* d = a in b */
+  OP_VSIZE,  /* d = size of vector a */
+  OP_IDX,    /* d = a[b] */
+  OP_VFIRST, /* d = a[0], or b when a is empty */
+  OP_VCHOOSE,/* d = a random member of a, or b */
+  OP_VCOMP,  /* d = components(p[k]) */
+  OP_RANGE,  /* d = [a .. b : by r[k] (k < 0: 1)], f = descending */
+  OP_ITER,   /* if r[b] >= size(a): pc = k; else d = a[r[b]++] */
+  OP_CALLF,  /* d = external function k (a .. a+b-1) */
+  OP_STDX,   /* dxdt[k] = a */
+  OP_NARROW, /* d = a when a is a p[k] or nil; else error */
+  OP_CREATE, /* d = create(p[k]) */
+  OP_RUNINIT,/* run code p[k] with self = a */
+  OP_WNUM,   /* ms_set(a, k, b) */
+  OP_WLINK,  /* ms_set_link(a, k, b) */
+  OP_WSETV,  /* set k of a := vector b */
+  OP_WSADD,  /* set k of a +:= b (element) */
+  OP_WSADDV, /* set k of a +:= vector b */
+  OP_WSREM,
+  OP_WSREMV,
+  OP_WARR,   /* array k of a := vector b */
+  OP_WARR1,  /* array k of a, element r[b] := r[d] */
+  OP_CONN,   /* ms_connect(a, k, b, d) */
+  OP_TIE,    /* ms_tie_events(a, k, b, d) */
+  OP_WMIRROR,/* write op d of value b to variable k of every component of p[a] */
+  /* b a constant k[k] (fused at emission): */
+  OP_ADDK, OP_SUBK, OP_MULK, OP_DIVK, OP_RSUBK, OP_RDIVK,
+  OP_LTK, OP_GTK, OP_LEK, OP_GEK, OP_EQK, OP_NEK,
+  /* flows: the last op of an equation writes dxdt[d] (d fixed up to the slot) */
+  OP_GETSD, OP_XD, OP_ADDD, OP_SUBD, OP_MULD, OP_ADDKD, OP_SUBKD, OP_MULKD, OP_RSUBKD,
+  OP_NEGD
+};
+
 typedef struct vm_code vm_code;
+
+/* A kernel callback running a code object (lower.c), which native code replaces. */
+enum { VM_BIND_FLOW, VM_BIND_ALG, VM_BIND_INV, VM_BIND_GUARD, VM_BIND_IND, VM_BIND_ACTION };
+typedef struct vm_bind {
+  int kind;    /* VM_BIND_... */
+  ms_type *kt;
+  int index;   /* mode or transition */
+  int var;     /* algebraic: the variable; indicator: the direction */
+  struct vm_code *code;
+} vm_bind;
+
+/* A code object translated to machine code (native.c): the same contract as vm_exec,
+ * but selfp NULL means self is the running component (the kernel's callbacks). */
+typedef int (*vm_native_fn)(const vm_code *c, ms_eval *ev, const ms_cid *selfp,
+                            const double *x, double *dxdt, vm_val *out);
 
 struct vm_code {
   struct ms_shift_model *rt;
@@ -67,6 +143,8 @@ struct vm_code {
   const ms_type *kt;  /* the kernel type (X/STDX fix-up after finalisation) */
   char where[160];    /* "transition a -> b (file:line)" for messages */
   vm_code *next;      /* list of all codes of the model */
+  vm_native_fn native; /* set by sh_native_build: vm_exec runs it instead */
+  int nid;             /* 1 + its number in the generated source, 0: not translated */
 };
 
 /* A global link or set used in a synchronisation label: the kernel synchronises through
@@ -103,6 +181,13 @@ struct ms_shift_model {
   int nscr, capscr, used;
   double *dbuf;       /* array arguments of external calls, reset after each call */
   size_t dcap;
+  vm_bind *kbinds;    /* every kernel callback running a code object */
+  int nkbinds, capkbinds;
+  /* native code (native.c) */
+  void *native_lib;
+  int native_count, native_total; /* code objects translated, code objects in all */
+  double native_build_s;          /* wall seconds the C compiler took */
+  char native_source[640];        /* the generated file, when kept */
 };
 
 /* Runs code c; self is the component it runs for; x/dxdt as given to flows (may be
@@ -110,6 +195,15 @@ struct ms_shift_model {
  * after ms_fail. */
 int vm_exec(const vm_code *c, ms_eval *ev, ms_cid self, const double *x, double *dxdt,
             vm_val *out);
+
+/* Reports the run-time error of instruction pc of c (nil link dereferenced, division by
+ * zero) through ms_fail; returns -1. Shared by the interpreter and native code. */
+int vm_fail_at(const vm_code *c, ms_eval *ev, int pc);
+/* SHIFT's built-in functions of one and two arguments (b: SH_B_...). */
+double vm_builtin1(int b, double a);
+double vm_builtin2(int b, double a, double c);
+/* The scratch-free write of a link or a set element (OP_WLINK, OP_WSADD, OP_WSREM). */
+ms_status vm_write_ref(ms_eval *ev, struct ms_shift_model *rt, int op, ms_cid cid, int k, vm_val b);
 
 /* Compilation (vm.c). Contexts: */
 typedef enum vm_ctx_kind {
