@@ -52,6 +52,14 @@ static void shift_usage(FILE *out) {
           "                     this environment, docs/mob.md) a native type the program\n"
           "                     can use by name: `type Module;` then links, create(Module),\n"
           "                     x(m), psi(m), ...; the step must be the run's --step\n"
+          "  --code auto|native|bytecode\n"
+          "                     how flows, guards and actions run: native translates them\n"
+          "                     to C and builds them with the C compiler (0.1-0.3 s once;\n"
+          "                     2-3x faster runs, the same bits as the bytecode); auto\n"
+          "                     (default) does so when the compiler works, else runs the\n"
+          "                     bytecode interpreter with a note on stderr\n"
+          "  --cc PROGRAM       the C compiler for native code (default: $MS_SHIFT_CC, else\n"
+          "                     cc)\n"
           "  --trace PATH|-     transition trace, one JSON object per line and component\n"
           "                     transition: t, type, id, from, to, events\n"
           "  --dump PATH|-      CSV of number variables after every step: one table per\n"
@@ -224,6 +232,8 @@ int ms_cmd_shift(int argc, char **argv) {
   unsigned long long seed = 1;
   ms_semantics sem = MS_SEM_SHIFT;
   ms_sweep sweep = MS_SWEEP_RESTART;
+  int code = MS_SHIFT_NATIVE_AUTO;
+  const char *cc = NULL;
   const char *module_path = NULL, *env_path = NULL;
   ms_mob_module *mob_mod = NULL;
   ms_mob_env *mob_env = NULL;
@@ -248,7 +258,8 @@ int ms_cmd_shift(int argc, char **argv) {
                !strcmp(a, "--max-errors") || !strcmp(a, "--lib") || !strcmp(a, "--step") ||
                !strcmp(a, "--until") || !strcmp(a, "--steps") || !strcmp(a, "--seed") ||
                !strcmp(a, "--semantics") || !strcmp(a, "--sweep") || !strcmp(a, "--trace") ||
-               !strcmp(a, "--module") || !strcmp(a, "--env") ||
+               !strcmp(a, "--module") || !strcmp(a, "--env") || !strcmp(a, "--code") ||
+               !strcmp(a, "--cc") ||
                !strcmp(a, "--dump") ||
                !strcmp(a, "--dump-vars")) {
       if (i + 1 >= argc) {
@@ -265,6 +276,16 @@ int ms_cmd_shift(int argc, char **argv) {
       else if (!strcmp(a, "--env")) env_path = v;
       else if (!strcmp(a, "--dump")) dump = v;
       else if (!strcmp(a, "--dump-vars")) dump_vars = v;
+      else if (!strcmp(a, "--cc")) cc = v;
+      else if (!strcmp(a, "--code")) {
+        if (!strcmp(v, "auto")) code = MS_SHIFT_NATIVE_AUTO;
+        else if (!strcmp(v, "native")) code = MS_SHIFT_NATIVE_ON;
+        else if (!strcmp(v, "bytecode")) code = MS_SHIFT_NATIVE_OFF;
+        else {
+          fprintf(stderr, "mobshift shift: --code is auto, native or bytecode, got '%s'\n", v);
+          goto done;
+        }
+      }
       else if (!strcmp(a, "--step")) {
         if (parse_double(a, v, &step)) goto done;
         if (!(step > 0)) {
@@ -371,6 +392,8 @@ int ms_cmd_shift(int argc, char **argv) {
   lo.n_libs = n_lib;
   lo.semantics = sem;
   lo.natives = natives;
+  lo.native = code;
+  lo.cc = cc;
   ms_shift_model *sm = NULL;
   st = ms_shift_lower(p, &lo, &sm, &err);
   if (st != MS_OK) {
@@ -379,6 +402,9 @@ int ms_cmd_shift(int argc, char **argv) {
     rc = st == MS_ERR_IO ? 2 : 1;
     goto done;
   }
+  if (ms_shift_model_native_error(sm)[0])
+    fprintf(stderr, "mobshift shift: note: running the bytecode (%s)\n",
+            ms_shift_model_native_error(sm));
   ms_world_def wd = ms_world_def_default();
   wd.step = step;
   wd.seed = seed;

@@ -110,16 +110,20 @@ typedef struct ms_shift_lower_options {
    * lowered program; one model serves one lowering, and after a failed lowering it
    * holds a part of the program and is only fit to be freed. */
   ms_model *natives;
-  /* 1: translate flows, guards and actions to C, build them with the system C compiler
-   * and run the machine code (as the 1998 SHIFT compiler did); the results are the
-   * same bits as the bytecode's. Code using temporary sets or arrays, external calls
-   * or connections stays in the bytecode. A missing or failing compiler fails the
-   * lowering with its first message. */
+  /* MS_SHIFT_NATIVE_ON: translate flows, guards and actions to C, build them with the
+   * system C compiler and run the machine code (as the 1998 SHIFT compiler did); the
+   * results are the same bits as the bytecode's. Code using temporary sets or arrays,
+   * external calls or connections stays in the bytecode. A missing or failing compiler
+   * fails the lowering with its first message. MS_SHIFT_NATIVE_AUTO: the same, but
+   * without a working compiler the program runs as bytecode
+   * (ms_shift_model_native_error says why). MS_SHIFT_NATIVE_OFF (0): bytecode. */
   int native;
   const char *cc; /* the compiler command; NULL: $MS_SHIFT_CC, else "cc" */
 } ms_shift_lower_options;
 
-/* No libraries, MS_SEM_SHIFT, no natives. */
+enum { MS_SHIFT_NATIVE_OFF = 0, MS_SHIFT_NATIVE_ON = 1, MS_SHIFT_NATIVE_AUTO = 2 };
+
+/* No libraries, MS_SEM_SHIFT, no natives, bytecode. */
 ms_shift_lower_options ms_shift_lower_options_default(void);
 
 /* Lowers the checked program p (it must have no errors and must outlive the result).
@@ -132,6 +136,8 @@ const ms_model *ms_shift_model_kernel(const ms_shift_model *sm);
 /* Code objects (flows, guards, actions, ...) of the lowered program, and how many of
  * them run as native code; *build_s (may be NULL) the compiler's wall time. */
 int ms_shift_model_code_count(const ms_shift_model *sm, int *native, double *build_s);
+/* Why native code was asked for (MS_SHIFT_NATIVE_AUTO) and not built, or "". */
+const char *ms_shift_model_native_error(const ms_shift_model *sm);
 /* Kernel type of SHIFT type `name`, or NULL. */
 const ms_type *ms_shift_model_type(const ms_shift_model *sm, const char *name);
 void ms_shift_model_free(ms_shift_model *sm);

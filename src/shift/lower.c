@@ -683,8 +683,14 @@ ms_status ms_shift_lower(const ms_shift_program *p, const ms_shift_lower_options
   rt->setups = sls;
   if (opt && opt->native) {
     sh_native_options no = {opt->cc, 0};
-    st = sh_native_build(rt, &no, err);
-    if (st) {
+    ms_error nerr;
+    ms_error_clear(&nerr);
+    st = sh_native_build(rt, &no, &nerr);
+    if (st && opt->native == MS_SHIFT_NATIVE_AUTO) {
+      snprintf(rt->native_error, sizeof rt->native_error, "%s", nerr.message);
+      st = MS_OK;
+    } else if (st) {
+      if (err) *err = nerr;
       free(L.state);
       ms_shift_model_free(rt);
       return st;
@@ -712,6 +718,10 @@ int ms_shift_model_code_count(const ms_shift_model *sm, int *native, double *bui
   if (native) *native = sm ? sm->native_count : 0;
   if (build_s) *build_s = sm ? sm->native_build_s : 0;
   return n;
+}
+
+const char *ms_shift_model_native_error(const ms_shift_model *sm) {
+  return sm ? sm->native_error : "";
 }
 
 void ms_shift_model_free(ms_shift_model *sm) {

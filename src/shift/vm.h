@@ -188,6 +188,7 @@ struct ms_shift_model {
   int native_count, native_total; /* code objects translated, code objects in all */
   double native_build_s;          /* wall seconds the C compiler took */
   char native_source[640];        /* the generated file, when kept */
+  char native_error[MS_ERROR_MESSAGE_SIZE]; /* AUTO: why the bytecode runs */
 };
 
 /* Runs code c; self is the component it runs for; x/dxdt as given to flows (may be

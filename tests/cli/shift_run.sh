@@ -8,7 +8,7 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 prog=$src/tests/shift/programs
 
 "$bin" shift --help > "$work/help.txt" || fail "--help"
-for o in --lib --step --until --steps --seed --semantics --trace --dump --dump-vars --final; do
+for o in --lib --step --until --steps --seed --semantics --code --cc --trace --dump --dump-vars --final; do
   grep -q -- "$o" "$work/help.txt" || fail "--help lacks $o"
 done
 
@@ -40,6 +40,36 @@ grep -q "t=0" "$work/nil.err" || fail "nil message names the time"
 "$bin" shift "$prog/zeno.hs" --steps 5 2> "$work/zeno.err"
 [ $? -eq 1 ] || fail "zeno: exit status"
 grep -q "Zeno" "$work/zeno.err" || fail "zeno message"
+
+# --code: native code and the bytecode give the same trace, dump and final state
+cat > "$work/convoy.hs" <<'EOF'
+global Lead lead := create(Lead);
+type Lead { output continuous number x := 0, v := 10; state number n := 0;
+  discrete cruise { x' = v; v' = 0 }, brake { x' = v; v' = -2 };
+  transition cruise -> brake {} when x >= 100 * (n + 1) do { n := n + 1; },
+             brake -> cruise {} when v <= 6 do { v := 10; }; }
+global set(Car) cars := {create(Car, x := -30), create(Car, x := -60)};
+type Car { output continuous number x, v := 10;
+  discrete follow { x' = v; v' = 0.5 * (x(lead) - x - 30) + 0.8 * (v(lead) - v) }; }
+EOF
+for c in native bytecode; do
+  "$bin" shift "$work/convoy.hs" --code $c --until 20 --trace "$work/convoy.$c.jsonl" \
+    --dump "$work/convoy.$c.csv" --final > "$work/convoy.$c.out" 2> "$work/convoy.$c.err" ||
+    { cat "$work/convoy.$c.err" >&2; fail "convoy --code $c"; }
+done
+[ -s "$work/convoy.native.jsonl" ] || fail "convoy trace empty"
+cmp -s "$work/convoy.native.jsonl" "$work/convoy.bytecode.jsonl" || fail "convoy traces differ"
+cmp -s "$work/convoy.native.csv" "$work/convoy.bytecode.csv" || fail "convoy dumps differ"
+cmp -s "$work/convoy.native.out" "$work/convoy.bytecode.out" || fail "convoy final states differ"
+# no compiler: native fails with the reason (exit 2), auto runs the bytecode with a note
+"$bin" shift "$prog/ball.hs" --steps 3 --code native --cc /nonexistent/cc 2> "$work/nocc.err"
+[ $? -eq 2 ] || fail "--code native without a compiler: exit status"
+grep -q "native code: '/nonexistent/cc' could not be run" "$work/nocc.err" || fail "no compiler message: $(cat "$work/nocc.err")"
+"$bin" shift "$prog/ball.hs" --steps 3 --cc /nonexistent/cc 2> "$work/auto.err" > /dev/null ||
+  fail "--code auto without a compiler"
+grep -q "note: running the bytecode" "$work/auto.err" || fail "auto note: $(cat "$work/auto.err")"
+"$bin" shift "$prog/ball.hs" --code jit 2> /dev/null
+[ $? -eq 2 ] || fail "--code jit"
 
 # bad usage
 "$bin" shift "$prog/ball.hs" --until 1 --steps 3 2> /dev/null

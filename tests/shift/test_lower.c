@@ -1,6 +1,8 @@
 /* SHIFT lowering: programs run on the kernel with asserted outcomes (final values,
  * modes, links, transition counts and instants). Expected values come from closed forms
- * (cited per test) or from the semantics in language.tex as summarised in docs/shift.md. */
+ * (cited per test) or from the semantics in language.tex as summarised in docs/shift.md.
+ * The whole group runs twice: with the bytecode interpreter, then with native code
+ * (ms_shift_lower_options.native), which must meet every assertion alike. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -9,6 +11,8 @@
 #include <cmocka.h>
 
 #include "shift_test_util.h"
+
+static int g_native; /* the group's second run: native code */
 
 typedef struct rec {
   double t;
@@ -50,6 +54,7 @@ static run *start_lib(const char *src, ms_semantics sem, double step, const char
   assert_int_equal(st, MS_OK);
   ms_shift_lower_options lo = ms_shift_lower_options_default();
   lo.semantics = sem;
+  lo.native = g_native;
   const char *libs[1] = {lib};
   if (lib) {
     lo.libs = libs;
@@ -676,5 +681,7 @@ int main(void) {
       cmocka_unit_test(external_function), cmocka_unit_test(external_arrays),
       cmocka_unit_test(resets),            cmocka_unit_test(lowering_errors),
   };
-  return cmocka_run_group_tests(tests, NULL, NULL);
+  int failed = cmocka_run_group_tests_name("bytecode", tests, NULL, NULL);
+  g_native = 1;
+  return failed + cmocka_run_group_tests_name("native code", tests, NULL, NULL);
 }
