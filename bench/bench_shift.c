@@ -25,31 +25,8 @@
 
 #include "alloc_count.h"
 
-static const char *src_fmt =
-    "global Ctl ctl := create(Ctl);\n"
-    "type Ctl {\n"
-    "  input set(Veh) fleet;\n"
-    "  state continuous number c := 0;\n"
-    "  discrete run { c' = 1 };\n"
-    "  transition run -> run {fleet:tick(all)} when c >= 1 do { c := 0; };\n"
-    "  setup do { fleet := {create(Veh, ctl := self, x := 1000 * k / %ld, v := 20 + 7 * k / %ld,\n"
-    "                              next := 1000 * k / %ld + 150) : k in [0 .. %ld]}; };\n"
-    "}\n"
-    "type Veh {\n"
-    "  state Ctl ctl; number vref := 25, next := 150;\n"
-    "  output continuous number x, v := 25, y := 0, vy := 0;\n"
-    "  export tick;\n"
-    "  flow default { x' = v; v' = 0.1 * (vref - v); y' = vy; vy' = -2 * y - 1.5 * vy };\n"
-    "  discrete lane0, lane1 { x' = v; v' = 0.1 * (vref - v); y' = vy;\n"
-    "                          vy' = -2 * (y - 3.5) - 1.5 * vy };\n"
-    "  transition\n"
-    "    lane0 -> lane1 {} when x >= next do { next := next + 150; },\n"
-    "    lane1 -> lane0 {} when x >= next do { next := next + 150; },\n"
-    "    lane0 -> lane0 {tick} do { vref := if vref > 26 then 24 else vref + 0.5; },\n"
-    "    lane1 -> lane1 {tick} do { vref := if vref > 26 then 24 else vref + 0.5; },\n"
-    "    all -> exit {} when x >= 1000\n"
-    "      do { fleet(ctl) +:= {create(Veh, ctl := ctl, x := x - 1000, v := v, next := 150)}; };\n"
-    "}\n";
+/* The SHIFT program: models/shift/road.hs, N given to its preprocessor. */
+#define ROAD MS_SOURCE_DIR "/models/shift/road.hs"
 
 /* ------------------------------------------------------------- C API model -- */
 
@@ -234,13 +211,16 @@ typedef struct shift_run {
 /* The SHIFT program for n vehicles, lowered (to bytecode, or native code) and run. */
 static shift_run run_shift(long n, long steps, int native) {
   shift_run R = {0};
-  char *src = malloc(strlen(src_fmt) + 64);
-  sprintf(src, src_fmt, n, n, n, n - 1);
+  char def[32];
+  snprintf(def, sizeof def, "N=%ld", n);
+  const char *defs[1] = {def};
   ms_shift_options o = ms_shift_options_default();
+  o.defines = defs;
+  o.n_defines = 1;
   ms_shift_program *p = NULL;
   ms_error err;
-  if (ms_shift_parse_buffer("bench.hs", src, strlen(src), &o, &p, &err) != MS_OK) {
-    fprintf(stderr, "bench_shift: %s\n", err.message);
+  if (ms_shift_parse_file(ROAD, &o, &p, &err) != MS_OK) {
+    fprintf(stderr, "bench_shift: %s: %s\n", ROAD, err.message);
     exit(1);
   }
   ms_shift_lower_options lo = ms_shift_lower_options_default();
@@ -265,7 +245,6 @@ static shift_run run_shift(long n, long steps, int native) {
   ms_world_free(w);
   ms_shift_model_free(sm);
   ms_shift_program_free(p);
-  free(src);
   return R;
 }
 

@@ -21,11 +21,24 @@ typedef struct outcome {
   int codes, native;
 } outcome;
 
+/* src: the program, or "@PATH" a file under the source tree, preprocessed with -DN=40. */
 static outcome run_prog(const char *src, int native, ms_semantics sem, double step, long steps) {
   outcome o;
   memset(&o, 0, sizeof o);
   ms_status st;
-  ms_shift_program *p = parse_src(src, &st);
+  ms_shift_program *p = NULL;
+  if (src[0] == '@') {
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", MS_SOURCE_DIR, src + 1);
+    const char *defs[1] = {"N=40"};
+    ms_shift_options so = ms_shift_options_default();
+    so.defines = defs;
+    so.n_defines = 1;
+    ms_error perr;
+    st = ms_shift_parse_file(path, &so, &p, &perr);
+  } else {
+    p = parse_src(src, &st);
+  }
   if (st != MS_OK) dump_diags(p);
   assert_int_equal(st, MS_OK);
   ms_shift_lower_options lo = ms_shift_lower_options_default();
@@ -70,33 +83,9 @@ static outcome same(const char *src, ms_semantics sem, double step, long steps) 
   return n;
 }
 
-/* The benchmark's road (bench/bench_shift.c) with 40 vehicles: guarded lane changes,
- * a set synchronised with a controller, exits creating successors. */
-static const char road[] =
-    "global Ctl ctl := create(Ctl);\n"
-    "type Ctl {\n"
-    "  input set(Veh) fleet;\n"
-    "  state continuous number c := 0;\n"
-    "  discrete run { c' = 1 };\n"
-    "  transition run -> run {fleet:tick(all)} when c >= 1 do { c := 0; };\n"
-    "  setup do { fleet := {create(Veh, ctl := self, x := 1000 * k / 40, v := 20 + 7 * k / 40,\n"
-    "                              next := 1000 * k / 40 + 150) : k in [0 .. 39]}; };\n"
-    "}\n"
-    "type Veh {\n"
-    "  state Ctl ctl; number vref := 25, next := 150;\n"
-    "  output continuous number x, v := 25, y := 0, vy := 0;\n"
-    "  export tick;\n"
-    "  discrete lane0 { x' = v; v' = 0.1 * (vref - v); y' = vy; vy' = -2 * y - 1.5 * vy },\n"
-    "           lane1 { x' = v; v' = 0.1 * (vref - v); y' = vy;\n"
-    "                   vy' = -2 * (y - 3.5) - 1.5 * vy };\n"
-    "  transition\n"
-    "    lane0 -> lane1 {} when x >= next do { next := next + 150; },\n"
-    "    lane1 -> lane0 {} when x >= next do { next := next + 150; },\n"
-    "    lane0 -> lane0 {tick} do { vref := if vref > 26 then 24 else vref + 0.5; },\n"
-    "    lane1 -> lane1 {tick} do { vref := if vref > 26 then 24 else vref + 0.5; },\n"
-    "    all -> exit {} when x >= 1000\n"
-    "      do { fleet(ctl) +:= {create(Veh, ctl := ctl, x := x - 1000, v := v, next := 150)}; };\n"
-    "}\n";
+/* The benchmark's road with 40 vehicles: guarded lane changes, a set synchronised
+ * with a controller, exits creating successors. */
+static const char road[] = "@models/shift/road.hs";
 
 static void road_same_bits(void **state) {
   (void)state;
@@ -179,7 +168,8 @@ static void errors_same(void **state) {
 static void compiler_errors(void **state) {
   (void)state;
   ms_status st;
-  ms_shift_program *p = parse_src(road, &st);
+  ms_shift_program *p = parse_src("type A { output continuous number x := 0;\n"
+                                  "  discrete s { x' = 1 }; }\n", &st);
   assert_int_equal(st, MS_OK);
   ms_shift_lower_options lo = ms_shift_lower_options_default();
   lo.native = 1;
