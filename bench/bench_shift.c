@@ -314,8 +314,8 @@ int main(int argc, char **argv) {
   long only = argc > 1 ? atol(argv[1]) : 0;
   long steps = argc > 2 ? atol(argv[2]) : 10000;
   const long ns[2] = {1000, 10000};
-  for (int i = 0; i < 2; i++)
-    if (!only || ns[i] == only) run(ns[i], steps, ns[i] > 1000 ? 2 : 3, &k);
+  if (only > 0) run(only, steps, 1, &k); /* any N: bench_shift N [STEPS] */
+  for (int i = 0; i < 2 && only <= 0; i++) run(ns[i], steps, ns[i] > 1000 ? 2 : 3, &k);
   ms_model_free(k.m);
   return 0;
 }

@@ -97,14 +97,46 @@ static ms_cid link_var(const ms_world *w, uint32_t slot, int var) {
 static ms_status add_ref(ms_world *w, uint32_t target, uint32_t xslot, int tr, int item) {
   if (hy_grow((void **)&w->refs, &w->caprefs, w->nrefs + 1, sizeof *w->refs))
     return hy_fail(w, MS_ERR_NOMEM, "out of memory");
-  w->refs[w->nrefs] = (hy_ref){xslot, tr, item, w->ref_head[target]};
+  w->refs[w->nrefs] = (hy_ref){xslot, w->comps[xslot].gen, tr, item, w->ref_head[target]};
   w->ref_head[target] = (int32_t)w->nrefs++;
   return MS_OK;
 }
 
-/* Who points at whom: for every component, the edges of other components (from their
- * current modes) whose synchronisation items designate it. */
+void hy_refs_created(ms_world *w, uint32_t slot) {
+  if (w->refs_dirty) return;
+  if (hy_grow((void **)&w->ref_head, &w->ref_head_cap, (size_t)slot + 1, sizeof *w->ref_head)) {
+    w->refs_dirty = true;
+    return;
+  }
+  w->ref_head[slot] = -1;
+}
+
+void hy_refs_set_added(ms_world *w, uint32_t owner, int var, ms_cid member) {
+  if (w->refs_dirty) return;
+  const hy_comp *p = &w->comps[owner];
+  if (!p->type->has_ext_sync || member.index >= w->ref_head_cap) {
+    w->refs_dirty = p->type->has_ext_sync;
+    return;
+  }
+  /* the references build_refs makes for this member of this set, in its order */
+  for (int k = 0; k < p->type->ntrans; k++) {
+    const hy_trans *tr = &p->type->trans[k];
+    for (int j = 0; j < tr->nsync; j++)
+      if (tr->sync[j].kind == HY_SYNC_SET && tr->sync[j].var == var &&
+          add_ref(w, member.index, owner, k, j) != MS_OK) {
+        w->refs_dirty = true;
+        return;
+      }
+  }
+  w->comps[member.index].skip_mode = -1; /* its skip mask depends on its referencers */
+}
+
+/* Who points at whom: for every component, the edges of other components (in any of
+ * their modes) whose synchronisation items designate it. Kept up to date without a
+ * rebuild for creations, destructions (readers skip dead referencers) and set
+ * additions; rebuilt after other changes of links and sets, and after compaction. */
 static ms_status build_refs(ms_world *w) {
+  hy_sets_fresh(w);
   if (hy_grow((void **)&w->ref_head, &w->ref_head_cap, w->ncomps + 1, sizeof *w->ref_head))
     return hy_fail(w, MS_ERR_NOMEM, "out of memory");
   for (uint32_t i = 0; i < w->ncomps; i++) w->ref_head[i] = -1;
@@ -122,7 +154,7 @@ static ms_status build_refs(ms_world *w) {
         const hy_sync *sy = &tr->sync[j];
         if (sy->kind == HY_SYNC_LINK) {
           ms_cid z = link_var(w, x, sy->var);
-          if (z.gen && add_ref(w, z.index, x, k, j)) return w->status;
+          if (hy_comp_of(w, z) && add_ref(w, z.index, x, k, j)) return w->status;
         } else {
           const hy_set *s = set_var(w, x, sy->var);
           for (uint32_t m = 0; m < s->n; m++)
@@ -132,8 +164,15 @@ static ms_status build_refs(ms_world *w) {
     }
   }
   w->refs_dirty = false;
+  w->nrefs_built = w->nrefs;
   if (++w->refs_epoch == 0) w->refs_epoch = 1;
   return MS_OK;
+}
+
+/* A reference whose referencing component is still the one that made it. */
+static bool ref_live(const ms_world *w, const hy_ref *r) {
+  const hy_comp *p = &w->comps[r->xslot];
+  return p->alive && p->gen == r->xgen;
 }
 
 static int ref_event(const ms_world *w, const hy_ref *r) {
@@ -213,7 +252,8 @@ static bool covers(const ms_world *w, uint32_t x, uint32_t z, int event) {
   ms_cid zc = hy_cid_of(w, z);
   for (int32_t r = w->ref_head[z]; r >= 0; r = w->refs[r].next) {
     const hy_ref *ref = &w->refs[r];
-    if (ref->xslot != x || ref->tr != e->tr || ref_event(w, ref) != event) continue;
+    if (ref->xslot != x || !ref_live(w, ref) || ref->tr != e->tr || ref_event(w, ref) != event)
+      continue;
     const hy_sync *sy = &trans_of(w, x, ref->tr)->sync[ref->item];
     if (sy->kind == HY_SYNC_SET && sy->rule == MS_SYNC_ONE && !ms_cid_eq(e->one[ref->item], zc))
       continue;
@@ -232,7 +272,7 @@ static bool uncovered_referencer(const ms_world *w, uint32_t z, int event, bool 
   if (z >= w->ref_head_cap) return false;
   for (int32_t r = w->ref_head[z]; r >= 0; r = w->refs[r].next) {
     const hy_ref *ref = &w->refs[r];
-    if (ref_event(w, ref) != event || ref->xslot == z) continue;
+    if (!ref_live(w, ref) || ref_event(w, ref) != event || ref->xslot == z) continue;
     *any_ref = true;
     if (!covers(w, ref->xslot, z, event)) {
       *x_out = ref->xslot;
@@ -365,7 +405,7 @@ static int next_alternative(ms_world *w, choice *cp) {
   int idx = 0;
   for (int32_t q = w->ref_head[r->z]; q >= 0; q = w->refs[q].next) {
     const hy_ref *ref = &w->refs[q];
-    if (ref->xslot != x || ref_event(w, ref) != r->event) continue;
+    if (ref->xslot != x || !ref_live(w, ref) || ref_event(w, ref) != r->event) continue;
     const hy_trans *tr = trans_of(w, x, ref->tr);
     if (tr->from != px->mode && tr->from != MS_MODE_ANY) continue;
     if (idx++ < cp->alt) continue;
@@ -432,6 +472,7 @@ static int find_collective(ms_world *w, search *S, uint32_t slot, int tr) {
   }
   w->nP = 0;
   w->search_nodes = 0;
+  hy_sets_fresh(w);
   const hy_trans *t0 = trans_of(w, slot, tr);
   if (t0->nsync == 0 && t0->nevents == 0) return push_entry(w, slot, tr); /* a lone edge */
   if (w->refs_dirty && build_refs(w) != MS_OK) return w->status;
@@ -688,7 +729,10 @@ static ms_status take_collective(ms_world *w) {
   }
   w->ntransitions += (long)n;
   w->instant_count += (long)n;
-  if (destroyed) hy_purge_sets(w);
+  /* Destroyed members leave the sets before anything reads them (hy_sets_fresh), not
+   * after every transition: a set of N with exits every step would cost N each. Hooks
+   * see the world as it is. */
+  if (destroyed && w->has_hooks && w->hooks.after_transition) hy_purge_sets(w);
   /* Setups of the components this transition created, in creation order (each
    * hy_run_setup leaves the list as it found it). */
   for (size_t i = base; i < w->created.n; i++)
@@ -789,6 +833,7 @@ ms_status hy_discrete_phase(ms_world *w) {
     if (!any) break;
   }
 out:
+  hy_sets_fresh(w); /* outside the discrete phase, sets hold live members only */
   for (size_t i = 0; i < w->instant_touched.n; i++)
     w->comps[w->instant_touched.v[i]].instant_n = 0;
   w->instant_touched.n = 0;

@@ -195,6 +195,7 @@ ms_cid ms_get_link(ms_eval *ev, ms_cid c, int var) {
 }
 
 static const hy_set *set_of(ms_eval *ev, ms_cid c, int var) {
+  hy_sets_fresh(ev->w);
   const hy_comp *p;
   const hy_var *v = cat_var(ev, c, var, HY_CAT_S, &p);
   return v ? &ev->w->s[p->off[HY_CAT_S] + (size_t)v->slot] : NULL;
@@ -411,21 +412,24 @@ ms_status hy_apply_writes(ms_world *w) {
       }
       case HY_W_LINK:
         w->l[p->off[HY_CAT_L] + (size_t)v->slot] = wr->other;
-        w->refs_dirty = true;
+        if (p->type->has_ext_sync) w->refs_dirty = true;
         break;
-      case HY_W_SET_ADD:
-        if (hy_comp_of(w, wr->other) &&
-            hy_set_insert(&w->s[p->off[HY_CAT_S] + (size_t)v->slot], wr->other))
-          return hy_fail(w, MS_ERR_NOMEM, "out of memory");
-        w->refs_dirty = true;
+      case HY_W_SET_ADD: {
+        if (!hy_comp_of(w, wr->other)) break;
+        hy_set *s = &w->s[p->off[HY_CAT_S] + (size_t)v->slot];
+        uint32_t n = s->n;
+        if (hy_set_insert(w, s, wr->other)) return hy_fail(w, MS_ERR_NOMEM, "out of memory");
+        if (s->n > n) hy_refs_set_added(w, wr->c.index, wr->var, wr->other);
         break;
+      }
       case HY_W_SET_REMOVE:
+        hy_sets_fresh(w);
         hy_set_erase(&w->s[p->off[HY_CAT_S] + (size_t)v->slot], wr->other);
-        w->refs_dirty = true;
+        if (p->type->has_ext_sync) w->refs_dirty = true;
         break;
       case HY_W_SET_CLEAR:
         w->s[p->off[HY_CAT_S] + (size_t)v->slot].n = 0;
-        w->refs_dirty = true;
+        if (p->type->has_ext_sync) w->refs_dirty = true;
         break;
       case HY_W_ARRAY: {
         hy_arr *a = &w->a[p->off[HY_CAT_A] + (size_t)v->slot];

@@ -153,6 +153,7 @@ typedef struct hy_comp {
   uint32_t zeno_pos; /* ring position in the Zeno time ring */
   uint32_t zeno_n;
   int32_t instant_n; /* transitions in the current discrete phase (0 between phases) */
+  uint32_t ninsets;  /* insertions into sets so far: 0 means it is in none (no scan) */
 } hy_comp;
 
 /* One component whose mode has a flow: the hot loop of the continuous step. */
@@ -226,6 +227,7 @@ typedef struct hy_list {
  * synchronising components change. */
 typedef struct hy_ref {
   uint32_t xslot;
+  uint32_t xgen;  /* the referencing component's generation: dead or recycled = stale */
   int tr;
   int item;
   int32_t next;
@@ -309,9 +311,11 @@ struct ms_world {
   size_t nties, capties;
   hy_ref *refs;
   size_t nrefs, caprefs;
+  size_t nrefs_built; /* references after the last rebuild (stale ones accumulate) */
   int32_t *ref_head; /* by slot */
   size_t ref_head_cap;
-  bool refs_dirty;
+  bool refs_dirty;   /* the index must be rebuilt (links changed, members removed, ...) */
+  bool sets_stale;   /* sets may hold destroyed members (purged before the next read) */
   uint32_t refs_epoch; /* counts rebuilds of the reference index */
   hy_entry *P;       /* collective transition being built */
   size_t nP, capP;
@@ -364,11 +368,20 @@ ms_cid hy_cid_of(const ms_world *w, uint32_t slot);
 ms_status hy_comp_create(ms_world *w, const ms_type *t, uint32_t *slot_out);
 void hy_comp_destroy(ms_world *w, uint32_t slot);
 void hy_purge_sets(ms_world *w);
+/* Purges the sets if a destruction left them stale (hy_purge_sets). */
+static inline void hy_sets_fresh(ms_world *w) {
+  if (w->sets_stale) hy_purge_sets(w);
+}
+/* Keeps the reference index valid (discrete.c) without a rebuild: a component created
+ * in slot (no one references it yet), member added to set `var` of owner. */
+void hy_refs_created(ms_world *w, uint32_t slot);
+void hy_refs_set_added(ms_world *w, uint32_t owner, int var, ms_cid member);
 ms_status hy_xbuffers_ensure(ms_world *w);
 void hy_world_free_contents(ms_world *w);
 ms_status hy_list_push(hy_list *l, uint32_t v);
 ms_status hy_structure_update(ms_world *w);
-ms_status hy_set_insert(hy_set *s, ms_cid c);
+/* Adds live component c to set s unless it is a member (keeping order). */
+ms_status hy_set_insert(ms_world *w, hy_set *s, ms_cid c);
 void hy_set_erase(hy_set *s, ms_cid c);
 void hy_mark_stage_dirty(ms_world *w, uint32_t slot);
 const char *hy_comp_label(const ms_world *w, uint32_t slot, char *buf, size_t n);

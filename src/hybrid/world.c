@@ -75,9 +75,13 @@ void hy_mark_stage_dirty(ms_world *w, uint32_t slot) {
   if (hy_list_push(&w->stage_dirty, slot) != MS_OK) w->stage_sync_all = true;
 }
 
-ms_status hy_set_insert(hy_set *s, ms_cid c) {
-  for (uint32_t i = 0; i < s->n; i++)
-    if (ms_cid_eq(s->v[i], c)) return MS_OK;
+ms_status hy_set_insert(ms_world *w, hy_set *s, ms_cid c) {
+  /* A component never inserted anywhere is in no set: no membership scan (new
+   * components joining a large set every step would cost its size each). */
+  hy_comp *m = &w->comps[c.index];
+  if (m->ninsets)
+    for (uint32_t i = 0; i < s->n; i++)
+      if (ms_cid_eq(s->v[i], c)) return MS_OK;
   if (s->n == s->cap) {
     uint32_t nc = s->cap ? s->cap * 2 : 4;
     ms_cid *v = realloc(s->v, nc * sizeof *v);
@@ -86,6 +90,7 @@ ms_status hy_set_insert(hy_set *s, ms_cid c) {
     s->cap = nc;
   }
   s->v[s->n++] = c;
+  m->ninsets++;
   return MS_OK;
 }
 
@@ -187,7 +192,7 @@ ms_status hy_comp_create(ms_world *w, const ms_type *tc, uint32_t *slot_out) {
     return hy_fail(w, MS_ERR_NOMEM, "out of memory creating %s", t->name);
   w->nlive++;
   w->structure_dirty = true;
-  w->refs_dirty = true;
+  hy_refs_created(w, slot);
   w->inds_dirty = true;
   hy_mark_stage_dirty(w, slot);
   *slot_out = slot;
@@ -201,21 +206,30 @@ void hy_comp_destroy(ms_world *w, uint32_t slot) {
   w->nlive--;
   w->need_compact = true;
   w->structure_dirty = true;
-  w->refs_dirty = true;
+  /* The reference index stays valid: its readers skip references from dead
+   * components. A dead referencer may change which edges of others can start a
+   * search: the cached skip masks are dropped (refs_epoch). */
+  if (p->type->has_ext_sync && ++w->refs_epoch == 0) w->refs_epoch = 1;
+  w->sets_stale = true;
   w->inds_dirty = true;
 }
 
 /* Removes members that are no longer alive from every set. */
 void hy_purge_sets(ms_world *w) {
-  for (size_t i = 0; i < w->order.n; i++) {
-    hy_comp *p = &w->comps[w->order.v[i]];
-    if (!p->alive) continue;
-    for (int k = 0; k < p->type->ncat[HY_CAT_S]; k++) {
-      hy_set *s = &w->s[p->off[HY_CAT_S] + (size_t)k];
-      uint32_t n = 0;
-      for (uint32_t j = 0; j < s->n; j++)
-        if (hy_comp_of(w, s->v[j])) s->v[n++] = s->v[j];
-      s->n = n;
+  w->sets_stale = false;
+  for (int ti = 0; ti < w->model->ntypes; ti++) { /* only the types that have sets */
+    const hy_list *l = &w->by_type[ti];
+    if (!l->n || !w->model->types[ti]->ncat[HY_CAT_S]) continue;
+    for (size_t i = 0; i < l->n; i++) {
+      hy_comp *p = &w->comps[l->v[i]];
+      if (!p->alive) continue;
+      for (int k = 0; k < p->type->ncat[HY_CAT_S]; k++) {
+        hy_set *s = &w->s[p->off[HY_CAT_S] + (size_t)k];
+        uint32_t n = 0;
+        for (uint32_t j = 0; j < s->n; j++)
+          if (hy_comp_of(w, s->v[j])) s->v[n++] = s->v[j];
+        s->n = n;
+      }
     }
   }
 }
@@ -223,7 +237,10 @@ void hy_purge_sets(ms_world *w) {
 /* Moves the blocks of live components down over those of destroyed ones, keeping
  * creation order, and recycles the slots. Runs only at discrete steps. */
 static ms_status compact(ms_world *w) {
-  hy_purge_sets(w);
+  hy_sets_fresh(w);
+  /* References carry their referencer's generation, so recycled slots leave them
+   * valid; those of dead components are rebuilt away once they outnumber the rest. */
+  if (w->nrefs > 2 * w->nrefs_built + 64) w->refs_dirty = true;
   size_t used[HY_NCAT] = {0};
   size_t cn_used = 0;
   size_t n = 0;
@@ -624,7 +641,7 @@ ms_status ms_world_set_link(ms_world *w, ms_cid c, int var, ms_cid target) {
   const hy_var *v = w ? var_in(w, c, var, HY_CAT_L, &p) : NULL;
   if (!v) return MS_ERR_ARG;
   w->l[p->off[HY_CAT_L] + (size_t)v->slot] = target;
-  w->refs_dirty = true;
+  if (p->type->has_ext_sync) w->refs_dirty = true;
   return MS_OK;
 }
 
@@ -632,8 +649,12 @@ ms_status ms_world_set_add(ms_world *w, ms_cid c, int var, ms_cid member) {
   const hy_comp *p;
   const hy_var *v = w ? var_in(w, c, var, HY_CAT_S, &p) : NULL;
   if (!v || !hy_comp_of(w, member)) return MS_ERR_ARG;
-  w->refs_dirty = true;
-  return hy_set_insert(&w->s[p->off[HY_CAT_S] + (size_t)v->slot], member);
+  hy_sets_fresh(w);
+  hy_set *s = &w->s[p->off[HY_CAT_S] + (size_t)v->slot];
+  uint32_t n = s->n;
+  ms_status st = hy_set_insert(w, s, member);
+  if (st == MS_OK && s->n > n) hy_refs_set_added(w, c.index, var, member);
+  return st;
 }
 
 ms_status ms_world_connect(ms_world *w, ms_cid dst, int input_var, ms_cid src, int src_var) {

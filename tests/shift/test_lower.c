@@ -639,6 +639,36 @@ static void external_arrays(void **state) {
   stop(r);
 }
 
+/* A referencer's death frees its referents (language.tex, Synchronization rules: every
+ * component that could synchronise with z's closed event must take part): R holds a
+ * link to Z with an edge on Z's e whose guard never holds, so Z cannot take e while R
+ * lives; R exits at t = 2.5 (seen at the step end 2.55 with h = 0.05). Z then fires at
+ * every t >= 1 of its clock, from 2.55 on, and each firing creates a Q; the first Q
+ * takes R's recycled slot and must not be mistaken for R (it references nothing). */
+static void dead_referencer_recycled_slot(void **state) {
+  (void)state;
+  run *r = start("global Z z := create(Z);\n"
+                 "global R rr := create(R, l := z);\n"
+                 "type Q { state number n := 1; }\n"
+                 "type Z { export closed e; state number fired := 0; set(Q) qs;\n"
+                 "  output continuous number t := 0; discrete s { t' = 1 };\n"
+                 "  transition s -> s {e} when t >= 1 do {\n"
+                 "    fired := fired + 1; t := 0; qs +:= {create(Q)}; }; }\n"
+                 "type R { state Z l; output continuous number a := 0; discrete w { a' = 1 };\n"
+                 "  transition w -> w {l:e} when a < 0, w -> exit {} when a >= 2.5; }\n",
+                 MS_SEM_SHIFT, 0.05);
+  assert_int_equal(ms_world_run_until(r->w, 10.0 + 1e-9), MS_OK);
+  int first = -1;
+  for (int i = 0; i < r->n && first < 0; i++)
+    if (!strcmp(r->log[i].type, "Z")) first = i;
+  assert_true(first >= 0);
+  assert_true(fabs(r->log[first].t - 2.55) < 1e-9); /* blocked until R's exit */
+  /* then every 1 s of its clock (one step of 0.05 s is lost at each reset of t) */
+  assert_true(num(r, "Z", 0, "fired") >= 7);
+  assert_int_equal((int)ms_world_count(r->w, T(r, "Q")), (int)num(r, "Z", 0, "fired"));
+  stop(r);
+}
+
 /* Lowering errors: located, never a crash. */
 static void lower_error(const char *src, const char *needle) {
   ms_status st;
@@ -680,6 +710,7 @@ int main(void) {
       cmocka_unit_test(expressions),       cmocka_unit_test(exists_binding_algebraic),
       cmocka_unit_test(external_function), cmocka_unit_test(external_arrays),
       cmocka_unit_test(resets),            cmocka_unit_test(lowering_errors),
+      cmocka_unit_test(dead_referencer_recycled_slot),
   };
   int failed = cmocka_run_group_tests_name("bytecode", tests, NULL, NULL);
   g_native = 1;
