@@ -285,6 +285,9 @@ ms_status ms_world_tie_events(ms_world *w, ms_cid a, int event_a, ms_cid b, int 
 /* A value summarising the whole state (time, modes, every value, links, sets) bit for
  * bit: equal hashes mean identical states (for determinism tests). */
 uint64_t ms_world_hash(const ms_world *w);
+/* A number no other world of the process has had (a new one after ms_world_restore):
+ * a key for caches that libraries keep per world. 0 for NULL. */
+uint64_t ms_world_id(const ms_world *w);
 /* Bytes of world storage per live component (pools, excluding type descriptors). */
 double ms_world_bytes_per_component(const ms_world *w);
 

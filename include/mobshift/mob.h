@@ -242,9 +242,10 @@ const ms_type *ms_mob_system_module_type(const ms_mob_system *s);
 const ms_mob_vars *ms_mob_system_vars(const ms_mob_system *s);
 /* World definition for this system: step dt, SHIFT semantics, the given seed. */
 ms_world_def ms_mob_system_world_def(const ms_mob_system *s, uint64_t seed);
-/* Creates the module component in w with the file's initial state. One Module per
- * world (the evaluator caches are for one module); worlds of one system are stepped
- * one at a time, never concurrently. */
+/* Creates a module component in w with the file's initial state (move it with
+ * ms_world_set). A world holds any number of modules, each with its own evaluator
+ * caches (keyed by ms_world_id and handle); worlds of one system are stepped one at a
+ * time, never concurrently. */
 ms_status ms_mob_system_add_module(ms_mob_system *s, ms_world *w, ms_cid *out, ms_error *err);
 
 /* Seaway components in the WF motion: those within the hull's RAO table (0: no WF). */

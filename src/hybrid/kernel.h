@@ -256,6 +256,7 @@ enum { HY_PH_OUTSIDE = 0, HY_PH_FLOW, HY_PH_GUARD, HY_PH_ACTION };
 
 struct ms_world {
   const ms_model *model;
+  uint64_t id; /* ms_world_id */
   ms_world_def def;
   ms_rng rng;
   double t;
@@ -368,6 +369,8 @@ ms_cid hy_cid_of(const ms_world *w, uint32_t slot);
 ms_status hy_comp_create(ms_world *w, const ms_type *t, uint32_t *slot_out);
 void hy_comp_destroy(ms_world *w, uint32_t slot);
 void hy_purge_sets(ms_world *w);
+/* A new process-unique world id (ms_world_id). */
+uint64_t hy_next_world_id(void);
 /* Purges the sets if a destruction left them stale (hy_purge_sets). */
 static inline void hy_sets_fresh(ms_world *w) {
   if (w->sets_stale) hy_purge_sets(w);

@@ -138,6 +138,7 @@ ms_status ms_world_restore(ms_world *w, const ms_snapshot *s, ms_error *err) {
   hy_world_free_contents(w);
   *w = *n;
   free(n);
+  w->id = hy_next_world_id(); /* another history: caches keyed by world start anew */
   w->hooks = hooks;
   w->has_hooks = has_hooks;
   w->trace = trace;

@@ -4,6 +4,7 @@
 #include "hybrid/kernel.h"
 
 #include <math.h>
+#include <stdatomic.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -215,6 +216,12 @@ void hy_comp_destroy(ms_world *w, uint32_t slot) {
 }
 
 /* Removes members that are no longer alive from every set. */
+static _Atomic uint64_t world_ids;
+
+uint64_t hy_next_world_id(void) { return ++world_ids; }
+
+uint64_t ms_world_id(const ms_world *w) { return w ? w->id : 0; }
+
 void hy_purge_sets(ms_world *w) {
   w->sets_stale = false;
   for (int ti = 0; ti < w->model->ntypes; ti++) { /* only the types that have sets */
@@ -365,6 +372,7 @@ ms_world *ms_world_create(const ms_model *m, const ms_world_def *def, ms_error *
     return NULL;
   }
   w->model = m;
+  w->id = hy_next_world_id();
   w->def = d;
   for (int i = 0; i < m->ntypes; i++) {
     w->any_indicator |= m->types[i]->has_indicator;

@@ -18,14 +18,31 @@ struct ms_mob_system {
   int layout_checked;
   ms_type *type;
   ms_mob_vars v;
-  /* Evaluator caches: they seek by time, so they never hold state a world needs. */
+  /* Evaluator caches: they seek by time, so they never hold state a world needs. The
+   * wind (a function of time alone) is shared; the wave field at a module's anchor, its
+   * drift coefficients and its WF phasors are per module (mob_cache). */
   int has_waves, has_drift, has_wf;
+  ms_wind_eval wind;
+  int n_wf; /* seaway components in the WF sum */
+  struct mob_cache **caches;
+  int ncaches, capcaches;
+};
+
+/* The caches of one module of one world (ms_world_id, handle), made when the module
+ * first samples or is output. */
+typedef struct mob_cache {
+  uint64_t world;
+  ms_cid cid;
   ms_wave_eval wave;
   ms_drift drift;
-  ms_wind_eval wind;
   ms_platform_wf *wf;
-  int n_wf; /* seaway components in the WF sum */
-};
+  int n_wf; /* seaway components in its WF sum */
+  int has_wave, has_drift;
+} mob_cache;
+
+/* Caches of worlds other than the asking one are dropped beyond this many modules
+ * (runs of a campaign make one world after another from one system). */
+#define MOB_MAX_CACHES 64
 
 /* The slow drift's coefficients are taken at the heading rounded to this grid [rad]
  * (0.057 deg, far below the 10 deg of the WAMIT headings), so ms_drift_slow reuses them
@@ -74,6 +91,68 @@ static int module_flow(ms_eval *ev, const double *x, double *dxdt, void *user) {
   return 0;
 }
 
+static void cache_free(mob_cache *c) {
+  if (!c) return;
+  ms_platform_wf_destroy(c->wf);
+  if (c->has_drift) ms_drift_free(&c->drift);
+  if (c->has_wave) ms_wave_eval_free(&c->wave);
+  free(c);
+}
+
+static ms_status wf_create(const ms_mob_system *s, ms_platform_wf **out, int *n_out,
+                           ms_error *err);
+
+static mob_cache *cache_new(const ms_mob_system *s, uint64_t world, ms_cid cid,
+                            ms_error *err) {
+  mob_cache *c = calloc(1, sizeof *c);
+  if (!c) {
+    ms_error_set(err, MS_ERR_NOMEM, "mob system: out of memory");
+    return NULL;
+  }
+  c->world = world, c->cid = cid;
+  const ms_mob_env *env = s->env;
+  if (env->has_waves) {
+    if (ms_wave_eval_init(&c->wave, &env->seaway, 0.0, 0.0, 0.0, s->dt, err) != MS_OK) goto fail;
+    c->has_wave = 1;
+    const ms_drift_table *tab = ms_mob_module_drift_table(s->mod);
+    if (tab) {
+      if (ms_drift_init(&c->drift, tab, &env->seaway, err) != MS_OK) goto fail;
+      c->has_drift = 1;
+    }
+    if (s->mod->has_wf && wf_create(s, &c->wf, &c->n_wf, err) != MS_OK) goto fail;
+  }
+  return c;
+fail:
+  cache_free(c);
+  return NULL;
+}
+
+/* The caches of module cid in world `world`, made on first use. */
+static mob_cache *cache_of(ms_mob_system *s, uint64_t world, ms_cid cid, ms_error *err) {
+  for (int i = 0; i < s->ncaches; i++)
+    if (s->caches[i]->world == world && ms_cid_eq(s->caches[i]->cid, cid)) return s->caches[i];
+  if (s->ncaches >= MOB_MAX_CACHES) {
+    int n = 0;
+    for (int i = 0; i < s->ncaches; i++) {
+      if (s->caches[i]->world == world) s->caches[n++] = s->caches[i];
+      else cache_free(s->caches[i]);
+    }
+    s->ncaches = n;
+  }
+  if (s->ncaches == s->capcaches) {
+    int cap = s->capcaches ? 2 * s->capcaches : 8;
+    mob_cache **nc = realloc(s->caches, (size_t)cap * sizeof *nc);
+    if (!nc) {
+      ms_error_set(err, MS_ERR_NOMEM, "mob system: out of memory");
+      return NULL;
+    }
+    s->caches = nc, s->capcaches = cap;
+  }
+  mob_cache *c = cache_new(s, world, cid, err);
+  if (c) s->caches[s->ncaches++] = c;
+  return c;
+}
+
 static int sample_guard(ms_eval *ev, void *user) {
   ms_mob_system *s = user;
   return ms_get(ev, ms_self(ev), s->v.t_sample) != ms_time(ev);
@@ -94,13 +173,16 @@ static int sample_action(ms_eval *ev, void *user) {
   }
   double zeta = 0.0, drift[3] = {0, 0, 0};
   if (s->has_waves) {
-    if (s->wave.x != an || s->wave.y != ae) ms_wave_eval_set_point(&s->wave, an, ae);
+    ms_error err;
+    mob_cache *mc = cache_of(s, ms_world_id(ms_eval_world(ev)), self, &err);
+    if (!mc) return ms_fail(ev, err.status, "%s", err.message);
+    if (mc->wave.x != an || mc->wave.y != ae) ms_wave_eval_set_point(&mc->wave, an, ae);
     if (s->has_drift && s->mod->def.slow_drift) {
       double psi_q = MOB_DRIFT_PSI_STEP * nearbyint(psi / MOB_DRIFT_PSI_STEP);
-      ms_drift_slow_elevation(&s->drift, &s->wave, t, psi_q, drift, &zeta);
+      ms_drift_slow_elevation(&mc->drift, &mc->wave, t, psi_q, drift, &zeta);
     } else {
-      zeta = ms_wave_eval_elevation(&s->wave, t);
-      if (s->has_drift) ms_drift_mean(&s->drift, psi, drift);
+      zeta = ms_wave_eval_elevation(&mc->wave, t);
+      if (s->has_drift) ms_drift_mean(&mc->drift, psi, drift);
     }
   }
   double u = ms_wind_eval_speed(&s->wind, t);
@@ -118,7 +200,10 @@ static int sample_action(ms_eval *ev, void *user) {
  * ms_platform_wf_eval does for a frequency off the table) would give a large hull a
  * response to short waves that it does not have (the semisub's RAOs fall to 2-5 % of
  * their long-wave values at the table's end, 0.864 rad/s at full scale). */
-static ms_status wf_create(ms_mob_system *s, ms_error *err) {
+static ms_status wf_create(const ms_mob_system *s, ms_platform_wf **out, int *n_out,
+                           ms_error *err) {
+  *out = NULL;
+  *n_out = 0;
   const ms_seaway *sw = &s->env->seaway;
   const ms_hydro *h = &s->mod->hydro;
   double wmax = h->n_freq > 0 ? h->omega[h->n_freq - 1] : 0.0;
@@ -135,9 +220,9 @@ static ms_status wf_create(ms_mob_system *s, ms_error *err) {
       sub.dir[j] = sw->dir[c], sub.phase[j] = sw->phase[c];
       j++;
     }
-  st = ms_platform_wf_create(s->mod->platform, &sub, s->dt, &s->wf, err);
+  st = ms_platform_wf_create(s->mod->platform, &sub, s->dt, out, err);
   ms_seaway_free(&sub);
-  if (st == MS_OK) s->has_wf = 1, s->n_wf = n;
+  if (st == MS_OK) *n_out = n;
   return st;
 }
 
@@ -220,15 +305,17 @@ static ms_status system_build(ms_model *model, int owns, const ms_mob_module *mo
 
   if ((st = ms_wind_eval_init(&s->wind, &env->wind, 0.0, dt, err)) != MS_OK) goto fail;
   if (env->has_waves) {
-    if ((st = ms_wave_eval_init(&s->wave, &env->seaway, 0.0, 0.0, 0.0, dt, err)) != MS_OK)
-      goto fail;
     s->has_waves = 1;
-    const ms_drift_table *tab = ms_mob_module_drift_table(mod);
-    if (tab) {
-      if ((st = ms_drift_init(&s->drift, tab, &env->seaway, err)) != MS_OK) goto fail;
-      s->has_drift = 1;
+    s->has_drift = ms_mob_module_drift_table(mod) != NULL;
+    /* a first set of module caches checks the data once, here, not at the first step */
+    mob_cache *probe = cache_new(s, 0, MS_NIL, err);
+    if (!probe) {
+      st = err ? err->status : MS_ERR_NOMEM;
+      goto fail;
     }
-    if (mod->has_wf && (st = wf_create(s, err)) != MS_OK) goto fail;
+    s->has_wf = probe->wf != NULL;
+    s->n_wf = probe->n_wf;
+    cache_free(probe);
   }
   *out = s;
   ms_error_clear(err);
@@ -255,9 +342,8 @@ ms_status ms_mob_system_create_in(ms_model *model, const ms_mob_module *mod,
 
 void ms_mob_system_free(ms_mob_system *s) {
   if (!s) return;
-  ms_platform_wf_destroy(s->wf);
-  if (s->has_drift) ms_drift_free(&s->drift);
-  if (s->has_waves) ms_wave_eval_free(&s->wave);
+  for (int i = 0; i < s->ncaches; i++) cache_free(s->caches[i]);
+  free(s->caches);
   ms_wind_eval_free(&s->wind);
   if (s->owns_model) ms_model_free(s->model);
   free(s);
@@ -277,8 +363,6 @@ ms_world_def ms_mob_system_world_def(const ms_mob_system *s, uint64_t seed) {
 
 ms_status ms_mob_system_add_module(ms_mob_system *s, ms_world *w, ms_cid *out, ms_error *err) {
   if (!s || !w) return ms_error_set(err, MS_ERR_ARG, "mob system: NULL argument");
-  if (ms_world_count(w, s->type) > 0)
-    return ms_error_set(err, MS_ERR_STATE, "mob system: one Module per world");
   ms_status lst = check_layout(s, err);
   if (lst != MS_OK) return lst;
   ms_cid c;
@@ -321,7 +405,13 @@ ms_status ms_mob_system_output(ms_mob_system *s, ms_world *w, ms_cid c, ms_mob_o
   }
   out->wind_speed = h.wind_speed;
   out->zeta = ms_world_get(w, c, v->zeta);
-  if (s->has_drift) ms_drift_mean(&s->drift, x[2], out->tau_drift_mean);
+  mob_cache *mc = NULL;
+  if (s->has_waves) {
+    ms_error err;
+    mc = cache_of(s, ms_world_id(w), c, &err);
+    if (!mc) return err.status;
+  }
+  if (s->has_drift) ms_drift_mean(&mc->drift, x[2], out->tau_drift_mean);
 
   /* Soliton load: the damping of the flow relative to the current with the soliton minus
    * without it (linear and quadratic parts). */
@@ -352,7 +442,7 @@ ms_status ms_mob_system_output(ms_mob_system *s, ms_world *w, ms_cid c, ms_mob_o
     /* The wave field at the anchor point, as for zeta and the drift: the phasors then
      * only rotate between anchor moves (exact within anchor_tolerance of the module). */
     double eta_wf[3] = {ms_world_get(w, c, v->anchor_n), ms_world_get(w, c, v->anchor_e), x[2]};
-    ms_status sw = ms_platform_wf_eval(p, s->wf, t, eta_wf, &out->wf);
+    ms_status sw = ms_platform_wf_eval(p, mc->wf, t, eta_wf, &out->wf);
     if (sw != MS_OK) return sw;
     out->has_wf = 1;
     wm = &out->wf;

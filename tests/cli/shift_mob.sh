@@ -19,6 +19,21 @@ peak=$(echo "$out" | sed -n 's/^Watch:0 .*peak=\([-0-9.e+]*\).*/\1/p')
 python3 -c "import sys; p=float('$peak'); m=int('$marks'); sys.exit(0 if p >= m else 1)" ||
   fail "peak $peak below marks $marks"
 
+# Three Modules in one world, each in its own sea: they keep their places 400 m apart
+# and drift apart differently.
+out=$("$bin" shift "$src/tests/shift/programs/mob_line.hs" \
+  --module "$src/models/mob/module.yaml" --env "$src/models/mob/env-test.yaml" \
+  --step 0.5 --until 300 --final 2> "$work/err4") || fail "mob_line: $(cat "$work/err4")"
+[ "$(echo "$out" | grep -c '^Module:[0-2] mode=floating x=')" -eq 3 ] || fail "three Modules: $out"
+python3 - "$out" <<'PY' || fail "mob_line positions or gaps: $out"
+import re, sys
+out = sys.argv[1]
+x = {int(m.group(1)): float(m.group(2)) for m in re.finditer(r'^Module:(\d) mode=floating x=(\S+)', out, re.M)}
+g = re.search(r'^Gaps:0 .*worst=(\S+)', out, re.M)
+ok = abs(x[1] - x[0] - 400) < 50 and abs(x[2] - x[1] - 400) < 50 and g and float(g.group(1)) > 0.01
+sys.exit(0 if ok else 1)
+PY
+
 # Misuse: --module without --env, and a field the Module does not have.
 "$bin" shift "$src/tests/shift/programs/mob_watch.hs" --module "$src/models/mob/module.yaml" \
   > /dev/null 2> "$work/err2" && fail "--module without --env accepted"

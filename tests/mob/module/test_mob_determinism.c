@@ -1,6 +1,7 @@
 /* Determinism of the MOB module: same seed, same world hash; another seed, another hash;
  * a snapshot restored (into a fresh world, with the environment caches elsewhere in
- * time) continues bit for bit. The shipped module (hull data, WF on, slow drift on) in
+ * time) continues bit for bit; modules sharing a world do not disturb each other (each
+ * evolves bit for bit as it does alone). The shipped module (hull data, WF on, slow drift on) in
  * the small test environment (waves, gusts, current, soliton). */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -109,10 +110,71 @@ static void snapshot_restore_bit_equal(void **state) {
   close_fixture(&f);
 }
 
+/* Moves module c to another place and heading (its wave anchor follows at the first
+ * sample). */
+static void move(fixture *f, ms_world *w, ms_cid c) {
+  const ms_mob_vars *v = ms_mob_system_vars(f->sys);
+  ms_world_set(w, c, v->n, ms_world_get(w, c, v->n) + 600.0);
+  ms_world_set(w, c, v->e, ms_world_get(w, c, v->e) + 250.0);
+  ms_world_set(w, c, v->psi, ms_world_get(w, c, v->psi) + 0.5);
+}
+
+/* The module's state and what it shows: pose, velocity, held loads, WF point motions. */
+static void bits_of(fixture *f, ms_world *w, ms_cid c, double out[64]) {
+  const ms_mob_vars *v = ms_mob_system_vars(f->sys);
+  const int vars[12] = {v->n, v->e, v->psi, v->u, v->v, v->r, v->wind_speed, v->drift_x,
+                        v->drift_y, v->drift_n, v->zeta, v->anchor_n};
+  memset(out, 0, 64 * sizeof *out);
+  for (int i = 0; i < 12; i++) out[i] = ms_world_get(w, c, vars[i]);
+  ms_mob_output o;
+  assert_int_equal(ms_mob_system_output(f->sys, w, c, &o), MS_OK);
+  assert_true(o.has_wf);
+  for (int i = 0; i < 6; i++) out[12 + i] = o.wf.xi[i];
+  for (int q = 0; q < o.n_points && q < 10; q++)
+    for (int k = 0; k < 3; k++) out[18 + 3 * q + k] = o.point_acc[q][k];
+}
+
+static void modules_independent(void **state) {
+  (void)state;
+  fixture f;
+  open_fixture(&f, 3);
+  ms_error err;
+  ms_cid a, b, a1, b1;
+  ms_world *both = new_world(&f, &a);
+  assert_int_equal(ms_mob_system_add_module(f.sys, both, &b, &err), MS_OK);
+  move(&f, both, b);
+  ms_world *alone_a = new_world(&f, &a1), *alone_b = new_world(&f, &b1);
+  move(&f, alone_b, b1);
+  double x_both[2][64], x_a[64], x_b[64];
+  ms_mob_output o;
+  for (long k = 0; k < 500; k++) { /* interleaved: the worlds share the system */
+    assert_int_equal(ms_world_step(both), MS_OK);
+    assert_int_equal(ms_mob_system_output(f.sys, both, a, &o), MS_OK);
+    assert_int_equal(ms_mob_system_output(f.sys, both, b, &o), MS_OK);
+    assert_int_equal(ms_world_step(alone_b), MS_OK);
+    assert_int_equal(ms_mob_system_output(f.sys, alone_b, b1, &o), MS_OK);
+    assert_int_equal(ms_world_step(alone_a), MS_OK);
+    assert_int_equal(ms_mob_system_output(f.sys, alone_a, a1, &o), MS_OK);
+  }
+  bits_of(&f, both, a, x_both[0]);
+  bits_of(&f, both, b, x_both[1]);
+  bits_of(&f, alone_a, a1, x_a);
+  bits_of(&f, alone_b, b1, x_b);
+  assert_memory_equal(x_both[0], x_a, sizeof x_a);
+  assert_memory_equal(x_both[1], x_b, sizeof x_b);
+  /* and the two modules are in different seas: their loads differ */
+  assert_true(x_a[10] != x_b[10] && x_a[7] != x_b[7]);
+  ms_world_free(both);
+  ms_world_free(alone_a);
+  ms_world_free(alone_b);
+  close_fixture(&f);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(same_seed_same_hash),
       cmocka_unit_test(snapshot_restore_bit_equal),
+      cmocka_unit_test(modules_independent),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
