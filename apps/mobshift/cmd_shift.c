@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include <mobshift/mob.h>
 #include <mobshift/shift.h>
@@ -70,7 +71,43 @@ static void shift_usage(FILE *out) {
           "  --final            at the end, print time, transition count and every live\n"
           "                     component: Type:id mode=M var=value ... (links Type:id,\n"
           "                     sets {Type:id,...}, nil)\n"
+          "  --quiet            no progress lines on stderr (printed every 10 %% of a run\n"
+          "                     that has taken more than a second)\n"
+          "  --progress         progress lines however short the run\n"
           "  --help             this text\n");
+}
+
+/* Progress on stderr from the after-step hook: every 10 % of the run, once it has
+ * taken a second (short runs stay silent). The hook only reads the world. */
+typedef struct progress {
+  double until;  /* end time, or < 0 */
+  long steps;    /* or the number of steps */
+  long done;
+  int last;      /* last tenth printed */
+  double after;  /* wall seconds before the first line */
+  struct timespec t0;
+} progress;
+
+static double wall_since(const struct timespec *t0) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)(t.tv_sec - t0->tv_sec) + 1e-9 * (double)(t.tv_nsec - t0->tv_nsec);
+}
+
+static int progress_hook(ms_world *w, void *user) {
+  progress *pr = user;
+  pr->done++;
+  double f = pr->until > 0 ? ms_world_time(w) / pr->until
+                           : (pr->steps > 0 ? (double)pr->done / (double)pr->steps : 1.0);
+  int tenth = (int)(10.0 * f);
+  if (tenth > pr->last && tenth < 10) {
+    double s = wall_since(&pr->t0);
+    if (s >= pr->after)
+      fprintf(stderr, "shift: %3d%%  t = %.6g s  %ld transitions  %.1f s\n", 10 * tenth,
+              ms_world_time(w), ms_world_transitions(w), s);
+    pr->last = tenth;
+  }
+  return 0;
 }
 
 /* Reads a module and an environment file and builds the MOB type Module into a new,
@@ -214,7 +251,7 @@ static void print_final(FILE *out, ms_world *w, const ms_model *m) {
 
 int ms_cmd_shift(int argc, char **argv) {
   const char *file = NULL;
-  int check = 0, summary = 0, final = 0;
+  int check = 0, summary = 0, final = 0, quiet = 0;
   ms_shift_options opt = ms_shift_options_default();
   const char **incs = calloc((size_t)argc + 1, sizeof *incs);
   const char **defs = calloc((size_t)argc + 1, sizeof *defs);
@@ -252,6 +289,10 @@ int ms_cmd_shift(int argc, char **argv) {
       summary = 1;
     } else if (!strcmp(a, "--final")) {
       final = 1;
+    } else if (!strcmp(a, "--quiet")) {
+      quiet = 1;
+    } else if (!strcmp(a, "--progress")) {
+      quiet = -1;
     } else if (!strcmp(a, "--no-cpp")) {
       opt.preprocess = 0;
     } else if (!strcmp(a, "-I") || !strcmp(a, "-D") || !strcmp(a, "--cpp") ||
@@ -429,6 +470,12 @@ int ms_cmd_shift(int argc, char **argv) {
     goto run_done;
   }
   if (tf) ms_world_trace_transitions(w, tf);
+  progress pr = {until, steps >= 0 ? steps : 2000, 0, 0, quiet < 0 ? 0.0 : 1.0, {0, 0}};
+  clock_gettime(CLOCK_MONOTONIC, &pr.t0);
+  if (quiet <= 0) {
+    ms_hooks hk = {NULL, progress_hook, NULL, NULL, &pr};
+    ms_world_set_hooks(w, &hk);
+  }
   if (df && setup_dump(w, ms_shift_model_kernel(sm), df, dump_vars)) {
     rc = 2;
     goto run_done;

@@ -8,7 +8,7 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 prog=$src/tests/shift/programs
 
 "$bin" shift --help > "$work/help.txt" || fail "--help"
-for o in --lib --step --until --steps --seed --semantics --code --cc --trace --dump --dump-vars --final; do
+for o in --lib --step --until --steps --seed --semantics --code --cc --trace --dump --dump-vars --final --quiet; do
   grep -q -- "$o" "$work/help.txt" || fail "--help lacks $o"
 done
 
@@ -70,6 +70,12 @@ grep -q "native code: '/nonexistent/cc' could not be run" "$work/nocc.err" || fa
 grep -q "note: running the bytecode" "$work/auto.err" || fail "auto note: $(cat "$work/auto.err")"
 "$bin" shift "$prog/ball.hs" --code jit 2> /dev/null
 [ $? -eq 2 ] || fail "--code jit"
+
+# progress: every 10 % with --progress, none with --quiet
+"$bin" shift "$prog/ball.hs" --steps 100 --progress 2> "$work/prog.err" > /dev/null || fail "--progress"
+[ "$(grep -c '^shift: *[0-9]*0%  t = ' "$work/prog.err")" -eq 9 ] || fail "progress lines: $(cat "$work/prog.err")"
+"$bin" shift "$prog/ball.hs" --steps 100 --progress --quiet 2> "$work/quiet.err" > /dev/null || fail "--quiet"
+[ ! -s "$work/quiet.err" ] || fail "--quiet printed: $(cat "$work/quiet.err")"
 
 # bad usage
 "$bin" shift "$prog/ball.hs" --until 1 --steps 3 2> /dev/null
