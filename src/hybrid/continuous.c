@@ -65,7 +65,7 @@ static ms_status rk4_stage(ms_world *w, int s, double t0, double h) {
     for (uint32_t j = 4; j < n; j++) k[j] = 0.0;                     \
     ev.self = a->slot;                                               \
     ev.own.x = in + o;                                               \
-    ev.own.d = w->d + w->comps[a->slot].off[HY_CAT_D];               \
+    ev.own.d = w->d + a->doff;                                       \
     if (a->fn(&ev, in + o, k, a->user) < 0 || w->status != MS_OK)    \
       return flow_failed(w, a->slot, ev.t);                          \
     if (n == 4) {                                                    \

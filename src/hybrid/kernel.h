@@ -163,6 +163,8 @@ typedef struct hy_active {
   uint32_t xoff;
   uint32_t n;
   uint32_t slot;
+  uint32_t doff; /* its discrete block (ms_eval_own), kept here: the hot loop then
+                    touches no hy_comp */
 } hy_active;
 
 typedef struct hy_tie {

@@ -310,7 +310,7 @@ static ms_status rebuild_active(ms_world *w) {
     const hy_mode *md = &p->type->modes[p->mode];
     p->act = (int32_t)n;
     w->active[n++] = (hy_active){md->flow, md->flow_user, p->off[HY_CAT_X],
-                                 (uint32_t)p->type->ncat[HY_CAT_X], slot};
+                                 (uint32_t)p->type->ncat[HY_CAT_X], slot, p->off[HY_CAT_D]};
   }
   w->nactive = n;
   if (hy_grow((void **)&w->kbuf, &w->kcap, maxn, sizeof *w->kbuf))
