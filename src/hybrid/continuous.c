@@ -11,6 +11,7 @@
 static ms_status report_nonfinite(ms_world *w) {
   for (size_t i = 0; i < w->nactive; i++) {
     const hy_active *a = &w->active[i];
+    if (!a->fn) continue; /* no flow: not integrated (destroyed, or a mode without one) */
     for (uint32_t j = 0; j < a->n; j++) {
       double v = w->x[a->xoff + j];
       if (isfinite(v)) continue;

@@ -317,6 +317,7 @@ struct ms_world {
   size_t nrefs_built; /* references after the last rebuild (stale ones accumulate) */
   int32_t *ref_head; /* by slot */
   size_t ref_head_cap;
+  size_t ndead;      /* destroyed components whose blocks compaction has not reclaimed */
   bool refs_dirty;   /* the index must be rebuilt (links changed, members removed, ...) */
   bool sets_stale;   /* sets may hold destroyed members (purged before the next read) */
   uint32_t refs_epoch; /* counts rebuilds of the reference index */

@@ -44,6 +44,7 @@ static ms_world *clone_state(const ms_world *src, size_t *bytes_out) {
   w->capcomps = src->ncomps;
   w->global_slot = src->global_slot;
   w->nlive = src->nlive;
+  w->ndead = src->ndead;
   w->ntransitions = src->ntransitions;
   w->stamp = 1;
   const int nt = src->model->ntypes;

@@ -153,6 +153,23 @@ static ms_status take_slot(ms_world *w, uint32_t *slot) {
   return MS_OK;
 }
 
+/* Appends a new component to the active flow list (its storage follows the others'),
+ * unless the list is to be rebuilt anyway. */
+static void active_append(ms_world *w, uint32_t slot) {
+  hy_comp *p = &w->comps[slot];
+  size_t nx = (size_t)p->type->ncat[HY_CAT_X];
+  if (w->structure_dirty || nx == 0) return;
+  if (hy_grow((void **)&w->active, &w->capactive, w->nactive + 1, sizeof *w->active) ||
+      hy_grow((void **)&w->kbuf, &w->kcap, nx > 4 ? nx : 4, sizeof *w->kbuf)) {
+    w->structure_dirty = true; /* rebuilt before the next step, or fails there */
+    return;
+  }
+  const hy_mode *md = &p->type->modes[p->mode];
+  p->act = (int32_t)w->nactive;
+  w->active[w->nactive++] = (hy_active){md->flow, md->flow_user, p->off[HY_CAT_X], (uint32_t)nx,
+                                        slot, p->off[HY_CAT_D]};
+}
+
 ms_status hy_comp_create(ms_world *w, const ms_type *tc, uint32_t *slot_out) {
   ms_type *t = (ms_type *)tc;
   if (grow_pools(w, t)) return hy_fail(w, MS_ERR_NOMEM, "out of memory creating %s", t->name);
@@ -192,7 +209,7 @@ ms_status hy_comp_create(ms_world *w, const ms_type *tc, uint32_t *slot_out) {
   if (hy_list_push(&w->order, slot) || hy_list_push(&w->by_type[t->id], slot))
     return hy_fail(w, MS_ERR_NOMEM, "out of memory creating %s", t->name);
   w->nlive++;
-  w->structure_dirty = true;
+  active_append(w, slot);
   hy_refs_created(w, slot);
   w->inds_dirty = true;
   hy_mark_stage_dirty(w, slot);
@@ -205,8 +222,14 @@ void hy_comp_destroy(ms_world *w, uint32_t slot) {
   if (!p->alive) return;
   p->alive = false;
   w->nlive--;
-  w->need_compact = true;
-  w->structure_dirty = true;
+  /* Its flow stops at once; its blocks are reclaimed (compaction, a rebuild of the
+   * active list and of the stage buffers, all O(N)) only once the dead are an eighth of
+   * the world: exits every step would otherwise cost the world's size every step. */
+  if (p->act >= 0) w->active[p->act].fn = NULL;
+  if (++w->ndead > w->nlive / 8) {
+    w->need_compact = true;
+    w->structure_dirty = true;
+  }
   /* The reference index stays valid: its readers skip references from dead
    * components. A dead referencer may change which edges of others can start a
    * search: the cached skip masks are dropped (refs_epoch). */
@@ -293,6 +316,7 @@ static ms_status compact(ms_world *w) {
     l->n = m;
   }
   w->need_compact = false;
+  w->ndead = 0;
   w->stage_sync_all = true;
   return MS_OK;
 }
