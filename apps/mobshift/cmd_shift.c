@@ -53,6 +53,8 @@ static void shift_usage(FILE *out) {
           "                     this environment, docs/mob.md) a native type the program\n"
           "                     can use by name: `type Module;` then links, create(Module),\n"
           "                     x(m), psi(m), ...; the step must be the run's --step\n"
+          );
+  fprintf(out,
           "  --code auto|native|bytecode\n"
           "                     how flows, guards and actions run: native translates them\n"
           "                     to C and builds them with the C compiler (0.1-0.3 s once;\n"
@@ -61,6 +63,7 @@ static void shift_usage(FILE *out) {
           "                     bytecode interpreter with a note on stderr\n"
           "  --cc PROGRAM       the C compiler for native code (default: $MS_SHIFT_CC, else\n"
           "                     cc)\n"
+          "  --emit-c PATH      write the C that native code is built from to PATH\n"
           "  --trace PATH|-     transition trace, one JSON object per line and component\n"
           "                     transition: t, type, id, from, to, events\n"
           "  --dump PATH|-      CSV of number variables after every step: one table per\n"
@@ -270,7 +273,7 @@ int ms_cmd_shift(int argc, char **argv) {
   ms_semantics sem = MS_SEM_SHIFT;
   ms_sweep sweep = MS_SWEEP_RESTART;
   int code = MS_SHIFT_NATIVE_AUTO;
-  const char *cc = NULL;
+  const char *cc = NULL, *emit_c = NULL;
   const char *module_path = NULL, *env_path = NULL;
   ms_mob_module *mob_mod = NULL;
   ms_mob_env *mob_env = NULL;
@@ -300,7 +303,7 @@ int ms_cmd_shift(int argc, char **argv) {
                !strcmp(a, "--until") || !strcmp(a, "--steps") || !strcmp(a, "--seed") ||
                !strcmp(a, "--semantics") || !strcmp(a, "--sweep") || !strcmp(a, "--trace") ||
                !strcmp(a, "--module") || !strcmp(a, "--env") || !strcmp(a, "--code") ||
-               !strcmp(a, "--cc") ||
+               !strcmp(a, "--cc") || !strcmp(a, "--emit-c") ||
                !strcmp(a, "--dump") ||
                !strcmp(a, "--dump-vars")) {
       if (i + 1 >= argc) {
@@ -318,6 +321,7 @@ int ms_cmd_shift(int argc, char **argv) {
       else if (!strcmp(a, "--dump")) dump = v;
       else if (!strcmp(a, "--dump-vars")) dump_vars = v;
       else if (!strcmp(a, "--cc")) cc = v;
+      else if (!strcmp(a, "--emit-c")) emit_c = v;
       else if (!strcmp(a, "--code")) {
         if (!strcmp(v, "auto")) code = MS_SHIFT_NATIVE_AUTO;
         else if (!strcmp(v, "native")) code = MS_SHIFT_NATIVE_ON;
@@ -435,6 +439,7 @@ int ms_cmd_shift(int argc, char **argv) {
   lo.natives = natives;
   lo.native = code;
   lo.cc = cc;
+  lo.emit_c = emit_c;
   ms_shift_model *sm = NULL;
   st = ms_shift_lower(p, &lo, &sm, &err);
   if (st != MS_OK) {

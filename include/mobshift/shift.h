@@ -119,6 +119,7 @@ typedef struct ms_shift_lower_options {
    * (ms_shift_model_native_error says why). MS_SHIFT_NATIVE_OFF (0): bytecode. */
   int native;
   const char *cc; /* the compiler command; NULL: $MS_SHIFT_CC, else "cc" */
+  const char *emit_c; /* with native code: also write the generated C file here */
 } ms_shift_lower_options;
 
 enum { MS_SHIFT_NATIVE_OFF = 0, MS_SHIFT_NATIVE_ON = 1, MS_SHIFT_NATIVE_AUTO = 2 };

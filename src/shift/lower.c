@@ -682,7 +682,7 @@ ms_status ms_shift_lower(const ms_shift_program *p, const ms_shift_lower_options
   for (vm_code *c = rt->codes; c; c = c->next) vm_code_fixup(c);
   rt->setups = sls;
   if (opt && opt->native) {
-    sh_native_options no = {opt->cc, 0};
+    sh_native_options no = {opt->cc, 0, opt->emit_c};
     ms_error nerr;
     ms_error_clear(&nerr);
     st = sh_native_build(rt, &no, &nerr);

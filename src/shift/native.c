@@ -461,6 +461,11 @@ ms_status sh_native_build(ms_shift_model *rt, const sh_native_options *opt, ms_e
     free(b.s);
     return ms_error_set(err, MS_ERR_NOMEM, "native code: out of memory");
   }
+  if (o.emit && write_file(o.emit, &b)) {
+    free(b.s);
+    return ms_error_set(err, MS_ERR_IO, "native code: cannot write %s: %s", o.emit,
+                        strerror(errno));
+  }
   if (n == 0) {
     free(b.s);
     return MS_OK;

@@ -61,6 +61,11 @@ done
 cmp -s "$work/convoy.native.jsonl" "$work/convoy.bytecode.jsonl" || fail "convoy traces differ"
 cmp -s "$work/convoy.native.csv" "$work/convoy.bytecode.csv" || fail "convoy dumps differ"
 cmp -s "$work/convoy.native.out" "$work/convoy.bytecode.out" || fail "convoy final states differ"
+# --emit-c: the generated C, one function per translated code object
+"$bin" shift "$work/convoy.hs" --code native --steps 2 --emit-c "$work/convoy.c" > /dev/null ||
+  fail "--emit-c"
+grep -q '^int shn_0(' "$work/convoy.c" || fail "--emit-c: no shn_0 in $(head -5 "$work/convoy.c")"
+grep -q '^int shk_[0-9]*_0(ms_eval \*ev, const double \*x' "$work/convoy.c" || fail "--emit-c: no flow entry"
 # no compiler: native fails with the reason (exit 2), auto runs the bytecode with a note
 "$bin" shift "$prog/ball.hs" --steps 3 --code native --cc /nonexistent/cc 2> "$work/nocc.err"
 [ $? -eq 2 ] || fail "--code native without a compiler: exit status"
