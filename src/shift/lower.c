@@ -29,7 +29,7 @@ ms_shift_lower_options ms_shift_lower_options_default(void) {
 static int cb_flow(ms_eval *ev, const double *x, double *dxdt, void *user) {
   const vm_code *c = user;
   if (c->native) return c->native(c, ev, NULL, x, dxdt, NULL) < 0 ? -1 : 0;
-  return vm_exec(c, ev, ms_self(ev), x, dxdt, NULL) < 0 ? -1 : 0;
+  return vm_run(c, ev, ms_self(ev), x, dxdt, NULL, 1) < 0 ? -1 : 0;
 }
 
 static int cb_alg(ms_eval *ev, double *value, void *user) {
@@ -42,12 +42,12 @@ static int cb_alg(ms_eval *ev, double *value, void *user) {
 static int cb_guard(ms_eval *ev, void *user) {
   const vm_code *c = user;
   if (c->native) return c->native(c, ev, NULL, NULL, NULL, NULL);
-  return vm_exec(c, ev, ms_self(ev), NULL, NULL, NULL);
+  return vm_run(c, ev, ms_self(ev), NULL, NULL, NULL, 1);
 }
 
 static int cb_ind(ms_eval *ev, double *value, void *user) {
   vm_val o = {0};
-  int rc = vm_exec(user, ev, ms_self(ev), NULL, NULL, &o);
+  int rc = vm_run(user, ev, ms_self(ev), NULL, NULL, &o, 1);
   *value = o.d;
   return rc < 0 ? -1 : 0;
 }

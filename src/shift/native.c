@@ -161,7 +161,7 @@ static int translatable(const vm_code *c) {
   for (int i = 0; i < c->n; i++) {
     switch (c->ins[i].op) {
       case OP_RET: case OP_K: case OP_NIL: case OP_SELF: case OP_GLOB: case OP_MOV:
-      case OP_X: case OP_GETS: case OP_GET: case OP_GETL:
+      case OP_X: case OP_GETS: case OP_GETSV: case OP_GET: case OP_GETL:
       case OP_ADD: case OP_SUB: case OP_MUL: case OP_DIV: case OP_POW: case OP_NEG:
       case OP_NOT: case OP_XOR: case OP_EQ: case OP_NE: case OP_LT: case OP_GT:
       case OP_LE: case OP_GE: case OP_CEQ: case OP_CNE: case OP_JMP: case OP_JF:
@@ -209,7 +209,8 @@ static void emit_ins(sbuf *b, const vm_code *c, int pc) {
     case OP_GLOB: put(b, "r%d.c = A->glob(ev, c);", d); break;
     case OP_MOV: put(b, "r%d = r%d;", d, a); break;
     case OP_X: put(b, "r%d.d = x[%d];", d, k); break;
-    case OP_GETS: put(b, "r%d.d = ", d), own_read(b, c, k), put(b, ";"); break;
+    case OP_GETS:
+    case OP_GETSV: put(b, "r%d.d = ", d), own_read(b, c, k), put(b, ";"); break;
     case OP_GET:
     case OP_GETL:
       put(b, "if (!A->live(ev, r%d.c)) return A->fail(c, ev, %d); ", a, pc);
@@ -337,7 +338,8 @@ static void emit_fn(sbuf *b, const vm_code *c, int id, unsigned kinds) {
   for (int i = 0; i < c->n; i++) {
     const vm_ins *I = &c->ins[i];
     if (I->op == OP_JMP || I->op == OP_JF || I->op == OP_JT) target[I->k] = 1;
-    if (I->op == OP_GETS || I->op == OP_GETSD || I->op == OP_SELF) uses_self = 1;
+    if (I->op == OP_GETS || I->op == OP_GETSV || I->op == OP_GETSD || I->op == OP_SELF)
+      uses_self = 1;
   }
   put(b, "static inline int body_%d(const vm_code *c, ms_eval *ev, const ms_cid *selfp, "
          "const double *x, double *dxdt, vm_val *out, const int view) {\n", id);

@@ -176,8 +176,8 @@ int vm_fail_at(const vm_code *c, ms_eval *ev, int pc) {
   return -1;
 }
 
-int vm_exec(const vm_code *c, ms_eval *ev, ms_cid self, const double *x, double *dxdt,
-            vm_val *out) {
+int vm_run(const vm_code *c, ms_eval *ev, ms_cid self, const double *x, double *dxdt,
+           vm_val *out, int view) {
   if (c->native) return c->native(c, ev, &self, x, dxdt, out);
   vm_val r[VM_MAX_REGS];
   ms_shift_model *rt = c->rt;
@@ -202,6 +202,10 @@ int vm_exec(const vm_code *c, ms_eval *ev, ms_cid self, const double *x, double 
       case OP_MOV: r[I->d] = r[I->a]; break;
       case OP_X: r[I->d].d = x[I->k]; break;
       case OP_GETS: r[I->d].d = own ? ms_get_own(ev, I->k) : ms_get(ev, self, I->k); break;
+      case OP_GETSV:
+        if (view) r[I->d].d = I->f == 1 ? ms_eval_own_of(ev)->x[I->b] : ms_eval_own_of(ev)->d[I->b];
+        else r[I->d].d = own ? ms_get_own(ev, I->k) : ms_get(ev, self, I->k);
+        break;
       case OP_GET:
       case OP_GETL:
       case OP_GETSET:
@@ -1508,6 +1512,12 @@ void vm_code_fixup(vm_code *c) {
         I->op = OP_X;
         I->k = s;
       }
+    }
+    int slot = 0, cat = I->op == OP_GETS ? ms_type_var_direct(c->kt, I->k, &slot) : 0;
+    if (cat && slot < 65536) { /* read straight from storage where the caller allows */
+      I->op = OP_GETSV;
+      I->f = (uint8_t)cat;
+      I->b = (uint16_t)slot;
     } else if (I->op == OP_STDX) {
       I->k = ms_type_var_slot(c->kt, I->k);
     } else if (I->op >= OP_GETSD && I->op <= OP_NEGD) {

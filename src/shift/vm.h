@@ -58,6 +58,7 @@ enum {
   OP_MOV,    /* d = a */
   OP_X,      /* d = x[k] (flow: own continuous value at this stage) */
   OP_GETS,   /* d = own number k (f = 1: may become OP_X) */
+  OP_GETSV,  /* as OP_GETS; with a view, d = own x[b] (f = 1) or d[b] (f = 2) */
   OP_GET,    /* d = number k of component a (p[b] names the variable) */
   OP_GETL,   /* d = link k of a */
   OP_GETSET, /* d = new vector with the members of set k of a */
@@ -193,9 +194,14 @@ struct ms_shift_model {
 
 /* Runs code c; self is the component it runs for; x/dxdt as given to flows (may be
  * NULL); *out gets register c->result when out is not NULL. 0 or 1 (guards), or < 0
- * after ms_fail. */
-int vm_exec(const vm_code *c, ms_eval *ev, ms_cid self, const double *x, double *dxdt,
-            vm_val *out);
+ * after ms_fail. view: 1 when the code runs as the kernel's flow, guard, invariant or
+ * indicator of self, whose own values it may then read from ms_eval_own_of (OP_GETSV). */
+int vm_run(const vm_code *c, ms_eval *ev, ms_cid self, const double *x, double *dxdt,
+           vm_val *out, int view);
+static inline int vm_exec(const vm_code *c, ms_eval *ev, ms_cid self, const double *x,
+                          double *dxdt, vm_val *out) {
+  return vm_run(c, ev, self, x, dxdt, out, 0);
+}
 
 /* Reports the run-time error of instruction pc of c (nil link dereferenced, division by
  * zero) through ms_fail; returns -1. Shared by the interpreter and native code. */
