@@ -326,14 +326,15 @@ static void emit_entries(sbuf *b, int id, unsigned kinds) {
 }
 
 static void emit_fn(sbuf *b, const vm_code *c, int id, unsigned kinds) {
-  unsigned char used[1 << 16];
-  memset(used, 0, sizeof used);
-  mark_regs(c, used);
-  unsigned char *target = calloc((size_t)c->n + 1, 1);
-  if (!target) {
+  /* registers are 16-bit fields: a byte per possible register, off the stack */
+  unsigned char *used = calloc((size_t)1 << 16, 1), *target = calloc((size_t)c->n + 1, 1);
+  if (!used || !target) {
+    free(used);
+    free(target);
     b->oom = 1;
     return;
   }
+  mark_regs(c, used);
   int uses_self = 0;
   for (int i = 0; i < c->n; i++) {
     const vm_ins *I = &c->ins[i];
@@ -367,6 +368,7 @@ static void emit_fn(sbuf *b, const vm_code *c, int id, unsigned kinds) {
          "double *dxdt, vm_val *out) {\n  return body_%d(c, ev, selfp, x, dxdt, out, 0);\n}\n", id,
       id);
   emit_entries(b, id, kinds);
+  free(used);
   free(target);
 }
 
