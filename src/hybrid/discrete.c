@@ -97,8 +97,37 @@ static ms_cid link_var(const ms_world *w, uint32_t slot, int var) {
 static ms_status add_ref(ms_world *w, uint32_t target, uint32_t xslot, int tr, int item) {
   if (hy_grow((void **)&w->refs, &w->caprefs, w->nrefs + 1, sizeof *w->refs))
     return hy_fail(w, MS_ERR_NOMEM, "out of memory");
-  w->refs[w->nrefs] = (hy_ref){xslot, w->comps[xslot].gen, tr, item, w->ref_head[target]};
+  const hy_comp *x = &w->comps[xslot];
+  w->refs[w->nrefs] = (hy_ref){xslot, x->gen, x->seq, tr, item, w->ref_head[target]};
   w->ref_head[target] = (int32_t)w->nrefs++;
+  return MS_OK;
+}
+
+/* Is reference a later in a chain than (seq, tr, item)? build_refs walks the components
+ * in creation order, their edges and items in order, and puts each reference first in
+ * its target's chain: chains run from the last (seq, tr, item) to the first. */
+static bool ref_before(const hy_ref *a, uint64_t seq, int tr, int item) {
+  if (a->xseq != seq) return a->xseq > seq;
+  if (a->tr != tr) return a->tr > tr;
+  return a->item > item;
+}
+
+/* add_ref at the place build_refs would give it: the search tries alternatives and
+ * referencers in chain order, so the order decides which collective transition fires. */
+static ms_status insert_ref(ms_world *w, uint32_t target, uint32_t xslot, int tr, int item) {
+  if (add_ref(w, target, xslot, tr, item) != MS_OK) return w->status;
+  int32_t r = w->ref_head[target];
+  hy_ref *n = &w->refs[r];
+  const uint64_t seq = n->xseq;
+  int32_t prev = -1, cur = n->next;
+  while (cur >= 0 && ref_before(&w->refs[cur], seq, tr, item)) {
+    prev = cur;
+    cur = w->refs[cur].next;
+  }
+  if (prev < 0) return MS_OK; /* the head is its place */
+  w->ref_head[target] = n->next;
+  n->next = cur;
+  w->refs[prev].next = r;
   return MS_OK;
 }
 
@@ -123,7 +152,7 @@ void hy_refs_set_added(ms_world *w, uint32_t owner, int var, ms_cid member) {
     const hy_trans *tr = &p->type->trans[k];
     for (int j = 0; j < tr->nsync; j++)
       if (tr->sync[j].kind == HY_SYNC_SET && tr->sync[j].var == var &&
-          add_ref(w, member.index, owner, k, j) != MS_OK) {
+          insert_ref(w, member.index, owner, k, j) != MS_OK) {
         w->refs_dirty = true;
         return;
       }

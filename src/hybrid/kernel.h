@@ -154,6 +154,7 @@ typedef struct hy_comp {
   uint32_t zeno_n;
   int32_t instant_n; /* transitions in the current discrete phase (0 between phases) */
   uint32_t ninsets;  /* insertions into sets so far: 0 means it is in none (no scan) */
+  uint64_t seq;      /* creation number in the world: the order of `order` */
 } hy_comp;
 
 /* One component whose mode has a flow: the hot loop of the continuous step. */
@@ -230,6 +231,7 @@ typedef struct hy_list {
 typedef struct hy_ref {
   uint32_t xslot;
   uint32_t xgen;  /* the referencing component's generation: dead or recycled = stale */
+  uint64_t xseq;  /* its creation number: chains are kept in the order build_refs gives */
   int tr;
   int item;
   int32_t next;
@@ -318,6 +320,7 @@ struct ms_world {
   int32_t *ref_head; /* by slot */
   size_t ref_head_cap;
   size_t ndead;      /* destroyed components whose blocks compaction has not reclaimed */
+  uint64_t next_seq; /* creation number of the next component (hy_comp.seq) */
   bool refs_dirty;   /* the index must be rebuilt (links changed, members removed, ...) */
   bool sets_stale;   /* sets may hold destroyed members (purged before the next read) */
   uint32_t refs_epoch; /* counts rebuilds of the reference index */

@@ -43,6 +43,7 @@ static ms_world *clone_state(const ms_world *src, size_t *bytes_out) {
   w->ncomps = src->ncomps;
   w->capcomps = src->ncomps;
   w->global_slot = src->global_slot;
+  w->next_seq = src->next_seq;
   w->nlive = src->nlive;
   w->ndead = src->ndead;
   w->ntransitions = src->ntransitions;

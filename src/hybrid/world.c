@@ -183,6 +183,7 @@ ms_status hy_comp_create(ms_world *w, const ms_type *tc, uint32_t *slot_out) {
   p->gen = gen;
   p->mode = 0;
   p->serial = w->serials[t->id]++;
+  p->seq = w->next_seq++;
   p->alive = true;
   p->pending_setup = true;
   p->act = -1;

@@ -256,8 +256,9 @@ static void emit_ins(sbuf *b, const vm_code *c, int pc) {
       break;
     case OP_CEQ:
     case OP_CNE: /* a dead component reads as nil */
-      put(b, "{ ms_cid p = r%d.c, q = r%d.c; if (!A->live(ev, p)) p = NIL; "
-             "if (!A->live(ev, q)) q = NIL; r%d.d = %s(p.index == q.index && p.gen == q.gen); }",
+      put(b, "{ ms_cid p = r%d.c, q = r%d.c; if (p.gen && !A->live(ev, p)) p = NIL; "
+             "if (q.gen && !A->live(ev, q)) q = NIL; "
+             "r%d.d = %s(p.index == q.index && p.gen == q.gen); }",
           a, r, d, I->op == OP_CEQ ? "" : "!");
       break;
     case OP_JMP: put(b, "goto L%d;", k); break;

@@ -1248,8 +1248,85 @@ static void exists_binds_for_the_action(void **state) {
   ms_model_free(m);
 }
 
+/* ----------------------------------------- history-free choice of partners -- */
+
+/* Z's closed event e (edge wait -> done, when go) is referenced by X through a link L and
+ * a set S, and by Y through a link. X has two edges out of m0, k0 synchronising through
+ * S (one) and k1 through L; both can join Z, and the search takes the alternatives in
+ * the order of its reference index. That order must not depend on the history of the
+ * world (whether the index was rebuilt between the writes, here by a step): the same
+ * state must make the same choice. The expected choice is the one of an index built in
+ * one go (k1: x ends in viaL), as in a world restored from a snapshot. */
+typedef struct hist {
+  ms_model *m;
+  ms_type *x, *y, *z;
+  int go, l, s, ym;
+} hist;
+
+static int go_guard(ms_eval *ev, void *user) { return ms_get_own(ev, *(const int *)user) > 0.5; }
+
+static int hist_run(const hist *H, int step_between) {
+  ms_error err;
+  ms_world *w = ms_world_create(H->m, NULL, &err);
+  assert_non_null(w);
+  ms_cid x, y, z;
+  assert_int_equal(ms_world_create_component(w, H->y, &y), MS_OK);
+  assert_int_equal(ms_world_create_component(w, H->z, &z), MS_OK);
+  assert_int_equal(ms_world_create_component(w, H->x, &x), MS_OK);
+  ms_world_set_link(w, x, H->l, z);
+  ms_world_set_link(w, y, H->ym, z);
+  if (step_between) assert_int_equal(ms_world_step(w), MS_OK);
+  assert_int_equal(ms_world_set_add(w, x, H->s, z), MS_OK);
+  ms_world_set(w, z, H->go, 1.0);
+  assert_int_equal(ms_world_step(w), MS_OK);
+  assert_int_equal(ms_world_step(w), MS_OK);
+  int mode = ms_world_mode(w, x);
+  assert_int_equal(ms_world_mode(w, z), 1); /* z took e */
+  ms_world_free(w);
+  return mode;
+}
+
+static void partner_choice_free_of_history(void **state) {
+  (void)state;
+  hist H;
+  H.m = ms_model_create();
+  H.z = ms_model_add_type(H.m, "Z", NULL);
+  H.go = ms_type_add_var(H.z, "go", MS_VAR_NUMBER, MS_ROLE_STATE, 0);
+  int e = ms_type_add_event(H.z, "e", MS_EVENT_CLOSED);
+  ms_type_add_mode(H.z, "wait");
+  ms_type_add_mode(H.z, "done");
+  int tz = ms_type_add_transition(H.z, 0, 1);
+  ms_trans_add_event(H.z, tz, e);
+  ms_trans_set_guard(H.z, tz, go_guard, &H.go);
+  H.x = ms_model_add_type(H.m, "X", NULL);
+  H.l = ms_type_add_var(H.x, "L", MS_VAR_LINK, MS_ROLE_STATE, 0);
+  ms_type_set_var_target(H.x, H.l, H.z);
+  H.s = ms_type_add_var(H.x, "S", MS_VAR_SET, MS_ROLE_STATE, 0);
+  ms_type_set_var_target(H.x, H.s, H.z);
+  ms_type_add_mode(H.x, "m0");
+  ms_type_add_mode(H.x, "viaS");
+  ms_type_add_mode(H.x, "viaL");
+  int k0 = ms_type_add_transition(H.x, 0, 1);
+  ms_trans_add_sync_set(H.x, k0, H.s, e, MS_SYNC_ONE, -1);
+  int k1 = ms_type_add_transition(H.x, 0, 2);
+  ms_trans_add_sync_link(H.x, k1, H.l, e);
+  H.y = ms_model_add_type(H.m, "Y", NULL);
+  H.ym = ms_type_add_var(H.y, "M", MS_VAR_LINK, MS_ROLE_STATE, 0);
+  ms_type_set_var_target(H.y, H.ym, H.z);
+  ms_type_add_mode(H.y, "a");
+  ms_type_add_mode(H.y, "b");
+  int ky = ms_type_add_transition(H.y, 0, 1);
+  ms_trans_add_sync_link(H.y, ky, H.ym, e);
+  ms_error err;
+  assert_int_equal(ms_model_finalize(H.m, &err), MS_OK);
+  assert_int_equal(hist_run(&H, 0), 2);
+  assert_int_equal(hist_run(&H, 1), 2);
+  ms_model_free(H.m);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(partner_choice_free_of_history),
       cmocka_unit_test(mutex_round_robin),
       cmocka_unit_test(mutex_first_starves_request_2),
       cmocka_unit_test(mutex_random_choice),
