@@ -270,7 +270,7 @@ static double run_capi(long n, long steps, const capi *k, long *tr_c, size_t *al
   return cpu_c;
 }
 
-/* Each rate is the best of `reps` runs, native and C API runs alternating: the machine
+/* Each rate is the best of `reps` runs, native, bytecode and C API runs alternating: the machine
  * is shared, and the fastest run is the one least disturbed. MS_BENCH_SHIFT_ONLY=native
  * (or bytecode, capi) runs that one alone, for profiling. */
 static void run(long n, long steps, int reps, const capi *k) {
@@ -283,17 +283,18 @@ static void run(long n, long steps, int reps, const capi *k) {
     printf("shift n=%ld %s_component_steps_per_s=%.3g\n", n, only, (double)n * (double)steps / s);
     return;
   }
-  shift_run nat = {0}, byt = run_shift(n, steps, 0);
+  shift_run nat = {0}, byt = {0};
   double cpu_c = 0;
   long tr_c = 0;
   size_t alive_c = 0;
   for (int r = 0; r < reps; r++) {
-    shift_run x = run_shift(n, steps, 1);
-    if (x.hash != byt.hash || x.transitions != byt.transitions) {
+    shift_run x = run_shift(n, steps, 1), y = run_shift(n, steps, 0);
+    if (x.hash != y.hash || x.transitions != y.transitions) {
       fprintf(stderr, "bench_shift: native and bytecode runs differ\n");
       exit(1);
     }
     if (r == 0 || x.cpu_s < nat.cpu_s) nat = x;
+    if (r == 0 || y.cpu_s < byt.cpu_s) byt = y;
     double c = run_capi(n, steps, k, &tr_c, &alive_c);
     if (r == 0 || c < cpu_c) cpu_c = c;
   }
