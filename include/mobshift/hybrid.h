@@ -372,6 +372,10 @@ double ms_array_get(ms_eval *ev, ms_cid c, int var, size_t i);
 /* Live components of type t and its subtypes (SHIFT's components(T)). */
 size_t ms_components_count(ms_eval *ev, const ms_type *t);
 ms_cid ms_components_at(ms_eval *ev, const ms_type *t, size_t i);
+/* The same components in one pass (ms_components_at is a scan per call): writes the
+ * first min(count, cap) handles, in the order of ms_components_at, and returns the
+ * count. */
+size_t ms_components_list(ms_eval *ev, const ms_type *t, ms_cid *out, size_t cap);
 /* Temporary links of the running transition (`one:x` bindings, exists in guards). */
 ms_cid ms_get_temp(ms_eval *ev, int slot);
 ms_status ms_bind_temp(ms_eval *ev, int slot, ms_cid c);

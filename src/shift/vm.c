@@ -374,11 +374,16 @@ int vm_run(const vm_code *c, ms_eval *ev, ms_cid self, const double *x, double *
         if (vi < 0) goto nomem;
         const ms_type *t = c->p[I->k];
         size_t n = ms_components_count(ev, t);
-        for (size_t i = 0; i < n; i++) {
-          vm_val e;
-          e.c = ms_components_at(ev, t, i);
-          if (vpush(&rt->scr[vi], e)) goto nomem;
+        vm_vec *v = &rt->scr[vi];
+        if (n > v->cap) { /* grows while warming up only */
+          vm_val *p = realloc(v->v, n * sizeof *p);
+          if (!p) goto nomem;
+          v->v = p;
+          v->cap = (uint32_t)n;
         }
+        /* the cells are 8-byte unions holding an ms_cid: the list is written in place */
+        _Static_assert(sizeof(vm_val) == sizeof(ms_cid), "vm_val holds an ms_cid exactly");
+        v->n = (uint32_t)ms_components_list(ev, t, (ms_cid *)(void *)v->v, n);
         r[I->d].u = (uint64_t)vi;
         break;
       }
