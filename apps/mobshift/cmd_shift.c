@@ -213,8 +213,15 @@ static void print_final(FILE *out, ms_world *w, const ms_model *m) {
   int nt = ms_model_type_count(m);
   for (int i = 0; i < nt; i++) {
     const ms_type *t = ms_model_type_at((ms_model *)m, i);
-    for (size_t k = 0; k < ms_world_count(w, t); k++) {
-      ms_cid c = ms_world_component_at(w, t, k);
+    size_t n = ms_world_count(w, t);
+    ms_cid *all = malloc((n ? n : 1) * sizeof *all);
+    if (!all) {
+      fprintf(stderr, "mobshift shift: out of memory printing the final state\n");
+      return;
+    }
+    n = ms_world_components(w, t, all, n);
+    for (size_t k = 0; k < n; k++) {
+      ms_cid c = all[k];
       fprintf(out, "%s:%ld mode=%s", ms_type_name(t), ms_world_serial(w, c),
               ms_type_mode_name(t, ms_world_mode(w, c)));
       for (int v = 0; v < ms_type_var_count(t); v++) {
@@ -249,6 +256,7 @@ static void print_final(FILE *out, ms_world *w, const ms_model *m) {
       }
       fputc('\n', out);
     }
+    free(all);
   }
 }
 

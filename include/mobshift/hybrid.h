@@ -262,6 +262,10 @@ int ms_world_mode(const ms_world *w, ms_cid c);
 /* Components of exactly type t, in creation order. */
 size_t ms_world_count(const ms_world *w, const ms_type *t);
 ms_cid ms_world_component_at(const ms_world *w, const ms_type *t, size_t i);
+/* The live components of exactly type t in creation order, in one pass
+ * (ms_world_component_at scans per call): writes the first min(count, cap), returns the
+ * count. */
+size_t ms_world_components(const ms_world *w, const ms_type *t, ms_cid *out, size_t cap);
 /* Live components of all types. */
 size_t ms_world_total(const ms_world *w);
 /* Component transitions taken so far. */

@@ -585,6 +585,18 @@ size_t ms_world_count(const ms_world *w, const ms_type *t) {
   return n;
 }
 
+size_t ms_world_components(const ms_world *w, const ms_type *t, ms_cid *out, size_t cap) {
+  if (!w || !t || t->id >= w->model->ntypes) return 0;
+  const hy_list *l = &w->by_type[t->id];
+  size_t n = 0;
+  for (size_t k = 0; k < l->n; k++) {
+    if (!w->comps[l->v[k]].alive) continue;
+    if (n < cap) out[n] = hy_cid_of(w, l->v[k]);
+    n++;
+  }
+  return n;
+}
+
 ms_cid ms_world_component_at(const ms_world *w, const ms_type *t, size_t i) {
   if (!w || !t || t->id >= w->model->ntypes) return MS_NIL;
   const hy_list *l = &w->by_type[t->id];
