@@ -747,7 +747,10 @@ void ms_shift_model_free(ms_shift_model *sm) {
   free(sm->dbuf);
   for (int i = 0; i < sm->nlibs; i++) dlclose(sm->libs[i]);
   free(sm->libs);
-  for (int i = 0; i < sm->nscr; i++) free(sm->scr[i].v);
+  for (int i = 0; i < sm->nscr; i++) {
+    free(sm->scr[i].v);
+    free(sm->scr[i].h);
+  }
   free(sm->scr);
   if (sm->owns_m) ms_model_free(sm->m);
   free(sm);

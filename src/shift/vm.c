@@ -19,9 +19,10 @@ static int vnew(ms_shift_model *rt) {
       rt->scr = s;
       rt->capscr = cap;
     }
-    rt->scr[rt->nscr++] = (vm_vec){NULL, 0, 0};
+    rt->scr[rt->nscr++] = (vm_vec){NULL, 0, 0, NULL, 0, 0};
   }
   rt->scr[rt->used].n = 0;
+  rt->scr[rt->used].hn = 0;
   return rt->used++;
 }
 
@@ -37,7 +38,49 @@ static int vpush(vm_vec *v, vm_val x) {
   return 0;
 }
 
-static int vhas(const vm_vec *v, vm_val x) {
+/* Below this size membership is a scan; above, an index (a set former of N members
+ * would otherwise cost N^2 / 2 comparisons). */
+#define VM_INDEX_MIN 32u
+
+static uint32_t vslot(uint64_t u, uint32_t mask) {
+  u ^= u >> 33; /* splitmix64's finaliser */
+  u *= 0xff51afd7ed558ccdULL;
+  u ^= u >> 33;
+  return (uint32_t)u & mask;
+}
+
+/* Brings v's index up to its n elements: 0, or -1 without memory (then scan). */
+static int vindex(vm_vec *v) {
+  if (v->hn == 0 || v->hn > v->n || 2u * v->n > v->hcap) {
+    uint32_t cap = 64;
+    while (cap < 4u * v->n && cap < (1u << 31)) cap *= 2;
+    /* grown, or shrunk when a reuse of the vector is much smaller (the table is cleared
+     * at each rebuild); kept otherwise, so warm evaluations do not allocate */
+    if (v->hcap < cap || v->hcap > 16u * cap) {
+      uint32_t *h = realloc(v->h, cap * sizeof *h);
+      if (!h) return -1;
+      v->h = h;
+      v->hcap = cap;
+    }
+    memset(v->h, 0, v->hcap * sizeof *v->h);
+    v->hn = 0;
+  }
+  const uint32_t mask = v->hcap - 1;
+  for (; v->hn < v->n; v->hn++) {
+    uint32_t i = vslot(v->v[v->hn].u, mask);
+    while (v->h[i]) i = (i + 1) & mask;
+    v->h[i] = v->hn + 1;
+  }
+  return 0;
+}
+
+static int vhas(vm_vec *v, vm_val x) {
+  if (v->n >= VM_INDEX_MIN && vindex(v) == 0) {
+    const uint32_t mask = v->hcap - 1;
+    for (uint32_t i = vslot(x.u, mask); v->h[i]; i = (i + 1) & mask)
+      if (v->v[v->h[i] - 1].u == x.u) return 1;
+    return 0;
+  }
   for (uint32_t i = 0; i < v->n; i++)
     if (v->v[i].u == x.u) return 1;
   return 0;
@@ -294,7 +337,7 @@ int vm_run(const vm_code *c, ms_eval *ev, ms_cid self, const double *x, double *
       }
       case OP_SEQ:
       case OP_SNE: {
-        const vm_vec *a = VEC(r[I->a]), *b = VEC(r[I->b]);
+        vm_vec *a = VEC(r[I->a]), *b = VEC(r[I->b]);
         int eq = 1;
         for (uint32_t i = 0; eq && i < a->n; i++) eq = vhas(b, a->v[i]);
         for (uint32_t i = 0; eq && i < b->n; i++) eq = vhas(a, b->v[i]);
@@ -384,6 +427,7 @@ int vm_run(const vm_code *c, ms_eval *ev, ms_cid self, const double *x, double *
         /* the cells are 8-byte unions holding an ms_cid: the list is written in place */
         _Static_assert(sizeof(vm_val) == sizeof(ms_cid), "vm_val holds an ms_cid exactly");
         v->n = (uint32_t)ms_components_list(ev, t, (ms_cid *)(void *)v->v, n);
+        v->hn = 0;
         r[I->d].u = (uint64_t)vi;
         break;
       }
@@ -442,8 +486,10 @@ int vm_run(const vm_code *c, ms_eval *ev, ms_cid self, const double *x, double *
         for (int i = 0, off = 0; i < 3 && f->shape; i++) {
           if (!(f->shape & (1u << i))) continue;
           vm_vec *v = VEC(r[I->a + i]);
-          if (f->outmask & (1u << i))
+          if (f->outmask & (1u << i)) {
             for (uint32_t j = 0; j < v->n; j++) v->v[j].d = rt->dbuf[off + (int)j];
+            v->hn = 0; /* changed in place: the index is rebuilt when next needed */
+          }
           off += (int)v->n;
         }
         break;

@@ -30,6 +30,10 @@ typedef union vm_val {
 typedef struct vm_vec {
   vm_val *v;
   uint32_t n, cap;
+  /* membership index of a large vector (vhas): open addressing, slot = 1 + position,
+   * the first hn elements indexed; reset when the vector is reused or changed in place */
+  uint32_t *h;
+  uint32_t hcap, hn;
 } vm_vec;
 
 typedef struct vm_ins {

@@ -669,6 +669,34 @@ static void dead_referencer_recycled_slot(void **state) {
   stop(r);
 }
 
+/* Sets past the size where membership goes through an index (vm.c, VM_INDEX_MIN = 32):
+ * formers with duplicates, union, difference, intersection, `in` and equality give the
+ * counts of the closed forms. a = {k mod 50 : k in 0..199} has the 50 values 0..49;
+ * b = {25..124} (100); a + b = 0..124 (125), a * b = 25..49 (25), a - b = 0..24 (25). */
+static void large_sets(void **state) {
+  (void)state;
+  run *r = start("global Q q := create(Q);\n"
+                 "type Q { state number n1, n2, n3, n4; logical e1, e2, e3;\n"
+                 "  discrete s0, s1;\n"
+                 "  transition s0 -> s1 {} define {\n"
+                 "      set(number) a := {k - 50 * floor(k / 50) : k in [0 .. 199]};\n"
+                 "      set(number) b := {k : k in [25 .. 124]}; }\n"
+                 "    do { n1 := size(a); n2 := size(a + b); n3 := size(a * b);\n"
+                 "         n4 := size(a - b); e1 := 49 in a and not (50 in a);\n"
+                 "         e2 := a + b = {k : k in [0 .. 124]};\n"
+                 "         e3 := a - b = {k : k in [0 .. 24]}; }; }\n",
+                 MS_SEM_SHIFT, 0.1);
+  assert_int_equal(ms_world_run_steps(r->w, 2), MS_OK);
+  assert_true(num(r, "Q", 0, "n1") == 50);
+  assert_true(num(r, "Q", 0, "n2") == 125);
+  assert_true(num(r, "Q", 0, "n3") == 25);
+  assert_true(num(r, "Q", 0, "n4") == 25);
+  assert_true(num(r, "Q", 0, "e1") == 1);
+  assert_true(num(r, "Q", 0, "e2") == 1);
+  assert_true(num(r, "Q", 0, "e3") == 1);
+  stop(r);
+}
+
 /* Lowering errors: located, never a crash. */
 static void lower_error(const char *src, const char *needle) {
   ms_status st;
@@ -710,7 +738,7 @@ int main(void) {
       cmocka_unit_test(expressions),       cmocka_unit_test(exists_binding_algebraic),
       cmocka_unit_test(external_function), cmocka_unit_test(external_arrays),
       cmocka_unit_test(resets),            cmocka_unit_test(lowering_errors),
-      cmocka_unit_test(dead_referencer_recycled_slot),
+      cmocka_unit_test(dead_referencer_recycled_slot), cmocka_unit_test(large_sets),
   };
   int failed = cmocka_run_group_tests_name("bytecode", tests, NULL, NULL);
   g_native = 1;
