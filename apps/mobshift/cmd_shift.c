@@ -52,7 +52,7 @@ static void shift_usage(FILE *out) {
           "                     make the MOB library's type Module (this module file in\n"
           "                     this environment, docs/mob.md) a native type the program\n"
           "                     can use by name: `type Module;` then links, create(Module),\n"
-          "                     x(m), psi(m), ...; the step must be the run's --step\n"
+          "                     x(m), psi(m), ...; the module runs with the run's --step\n"
           );
   fprintf(out,
           "  --code auto|native|bytecode\n"
@@ -450,8 +450,8 @@ int ms_cmd_shift(int argc, char **argv) {
   lo.emit_c = emit_c;
   ms_shift_model *sm = NULL;
   st = ms_shift_lower(p, &lo, &sm, &err);
-  if (st != MS_OK) {
-    fprintf(stderr, "%s\n", err.message);
+  if (st != MS_OK) { /* located messages as they are, others with the command's name */
+    fprintf(stderr, "%s%s\n", st == MS_ERR_IO ? "mobshift shift: " : "", err.message);
     ms_shift_program_free(p);
     rc = st == MS_ERR_IO ? 2 : 1;
     goto done;

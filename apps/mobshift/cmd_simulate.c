@@ -202,10 +202,26 @@ static int parse_number(const char *opt, const char *s, double *v) {
   return 1;
 }
 
+/* mkdir -p: the directory and any missing parents. */
 static int make_dir(const char *dir) {
-  if (mkdir(dir, 0777) == 0 || errno == EEXIST) return 1;
-  fprintf(stderr, "mobshift simulate: cannot create %s: %s\n", dir, strerror(errno));
-  return 0;
+  char path[4096];
+  size_t n = strlen(dir);
+  if (n == 0 || n >= sizeof path) {
+    fprintf(stderr, "mobshift simulate: bad directory name '%s'\n", dir);
+    return 0;
+  }
+  memcpy(path, dir, n + 1);
+  for (size_t i = 1; i <= n; i++) {
+    if (path[i] != '/' && path[i] != '\0') continue;
+    char c = path[i];
+    path[i] = '\0';
+    if (mkdir(path, 0777) != 0 && errno != EEXIST) {
+      fprintf(stderr, "mobshift simulate: cannot create %s: %s\n", path, strerror(errno));
+      return 0;
+    }
+    path[i] = c;
+  }
+  return 1;
 }
 
 static double cpu_now(void) { return (double)clock() / CLOCKS_PER_SEC; }

@@ -8,15 +8,16 @@ src=$2
 dir=$3
 rm -rf "$dir"
 mkdir -p "$dir"
+rm -rf "$dir/new" # --out makes missing parents
 fail=0
 die() { echo "FAIL: $*" >&2; fail=1; }
 
 out=$("$bin" simulate "$src/models/mob/module.yaml" --env "$src/models/mob/env-test.yaml" \
-  --duration 2min --dt 0.5 --spring 1.2e6,1.7e6,1.5e10 --out "$dir/run" --quiet 2>"$dir/err")
+  --duration 2min --dt 0.5 --spring 1.2e6,1.7e6,1.5e10 --out "$dir/new/run" --quiet 2>"$dir/err")
 rc=$?
 [ $rc -eq 0 ] || die "short run: exit $rc: $(cat "$dir/err")"
 [ -s "$dir/err" ] && die "--quiet wrote to stderr: $(cat "$dir/err")"
-head=$(head -1 "$dir/run/timeseries.csv")
+head=$(head -1 "$dir/new/run/timeseries.csv")
 case "$head" in
   "t[s],x[m],y[m],psi[rad],u[m/s],v[m/s],r[rad/s],u_dot[m/s^2],v_dot[m/s^2],r_dot[rad/s^2],wind_speed[m/s],"*) ;;
   *) die "timeseries header: $head" ;;
@@ -27,12 +28,12 @@ for col in 'X_wind[N]' 'N_wind[N m]' 'X_drift[N]' 'Y_soliton[N]' 'X_station[N]' 
   'heave_wf[m]' 'bridge_fore_z[m]' 'runway_centre_az[m/s^2]'; do
   echo "$head" | tr ',' '\n' | grep -qxF "$col" || die "missing column $col"
 done
-rows=$(($(wc -l < "$dir/run/timeseries.csv") - 1))
+rows=$(($(wc -l < "$dir/new/run/timeseries.csv") - 1))
 [ "$rows" -eq 241 ] || die "expected 241 rows (t = 0 .. 120 s), got $rows"
-last_t=$(tail -1 "$dir/run/timeseries.csv" | cut -d, -f1)
+last_t=$(tail -1 "$dir/new/run/timeseries.csv" | cut -d, -f1)
 [ "$last_t" = "120" ] || die "last time $last_t, expected 120"
-[ "$(head -1 "$dir/run/summary.csv")" = "output,unit,mean,std,min,max" ] || die "summary header"
-grep -q '^zeta,m,' "$dir/run/summary.csv" || die "summary has no zeta row"
+[ "$(head -1 "$dir/new/run/summary.csv")" = "output,unit,mean,std,min,max" ] || die "summary header"
+grep -q '^zeta,m,' "$dir/new/run/summary.csv" || die "summary has no zeta row"
 echo "$out" | grep -q '^zeta  *m  ' || die "printed summary has no zeta row: $out"
 
 # A malformed module file: file:line:col: key: message, exit 1.
