@@ -254,13 +254,8 @@ size_t ms_components_list(ms_eval *ev, const ms_type *t, ms_cid *out, size_t cap
   size_t n = 0;
   for (int i = 0; i < w->model->ntypes; i++) {
     const ms_type *ti = w->model->types[i];
-    if (!ms_type_is_a(ti, t)) continue;
-    const hy_list *l = &w->by_type[ti->id];
-    for (size_t k = 0; k < l->n; k++) {
-      if (!w->comps[l->v[k]].alive) continue;
-      if (n < cap) out[n] = hy_cid_of(w, l->v[k]);
-      n++;
-    }
+    if (ms_type_is_a(ti, t))
+      n += ms_world_components(w, ti, n < cap ? out + n : NULL, n < cap ? cap - n : 0);
   }
   return n;
 }

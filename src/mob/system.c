@@ -26,6 +26,8 @@ struct ms_mob_system {
   int n_wf; /* seaway components in the WF sum */
   struct mob_cache **caches;
   int ncaches, capcaches;
+  struct mob_cache *spare; /* made when the system is built (checking the data), handed
+                              to the first module that needs caches */
 };
 
 /* The caches of one module of one world (ms_world_id, handle), made when the module
@@ -148,7 +150,13 @@ static mob_cache *cache_of(ms_mob_system *s, uint64_t world, ms_cid cid, ms_erro
     }
     s->caches = nc, s->capcaches = cap;
   }
-  mob_cache *c = cache_new(s, world, cid, err);
+  mob_cache *c = s->spare;
+  if (c) {
+    s->spare = NULL;
+    c->world = world, c->cid = cid;
+  } else {
+    c = cache_new(s, world, cid, err);
+  }
   if (c) s->caches[s->ncaches++] = c;
   return c;
 }
@@ -307,15 +315,14 @@ static ms_status system_build(ms_model *model, int owns, const ms_mob_module *mo
   if (env->has_waves) {
     s->has_waves = 1;
     s->has_drift = ms_mob_module_drift_table(mod) != NULL;
-    /* a first set of module caches checks the data once, here, not at the first step */
-    mob_cache *probe = cache_new(s, 0, MS_NIL, err);
-    if (!probe) {
+    /* a first set of module caches checks the data here, not at the first step */
+    s->spare = cache_new(s, 0, MS_NIL, err);
+    if (!s->spare) {
       st = err ? err->status : MS_ERR_NOMEM;
       goto fail;
     }
-    s->has_wf = probe->wf != NULL;
-    s->n_wf = probe->n_wf;
-    cache_free(probe);
+    s->has_wf = s->spare->wf != NULL;
+    s->n_wf = s->spare->n_wf;
   }
   *out = s;
   ms_error_clear(err);
@@ -343,6 +350,7 @@ ms_status ms_mob_system_create_in(ms_model *model, const ms_mob_module *mod,
 void ms_mob_system_free(ms_mob_system *s) {
   if (!s) return;
   for (int i = 0; i < s->ncaches; i++) cache_free(s->caches[i]);
+  cache_free(s->spare);
   free(s->caches);
   ms_wind_eval_free(&s->wind);
   if (s->owns_model) ms_model_free(s->model);

@@ -24,12 +24,10 @@ ms_shift_lower_options ms_shift_lower_options_default(void) {
 
 /* ------------------------------------------------------------- callbacks -- */
 
-/* Native code runs without vm_exec and without looking up self (it is the running
- * component). */
+/* The interpreter's entries; native code replaces them with its own (native.c rebind).
+ * Flows, guards, invariants and indicators may read own values directly (view). */
 static int cb_flow(ms_eval *ev, const double *x, double *dxdt, void *user) {
-  const vm_code *c = user;
-  if (c->native) return c->native(c, ev, NULL, x, dxdt, NULL) < 0 ? -1 : 0;
-  return vm_run(c, ev, ms_self(ev), x, dxdt, NULL, 1) < 0 ? -1 : 0;
+  return vm_run(user, ev, ms_self(ev), x, dxdt, NULL, 1) < 0 ? -1 : 0;
 }
 
 static int cb_alg(ms_eval *ev, double *value, void *user) {
@@ -40,9 +38,7 @@ static int cb_alg(ms_eval *ev, double *value, void *user) {
 }
 
 static int cb_guard(ms_eval *ev, void *user) {
-  const vm_code *c = user;
-  if (c->native) return c->native(c, ev, NULL, NULL, NULL, NULL);
-  return vm_run(c, ev, ms_self(ev), NULL, NULL, NULL, 1);
+  return vm_run(user, ev, ms_self(ev), NULL, NULL, NULL, 1);
 }
 
 static int cb_ind(ms_eval *ev, double *value, void *user) {
@@ -53,9 +49,7 @@ static int cb_ind(ms_eval *ev, double *value, void *user) {
 }
 
 static int cb_action(ms_eval *ev, void *user) {
-  const vm_code *c = user;
-  if (c->native) return c->native(c, ev, NULL, NULL, NULL, NULL) < 0 ? -1 : 0;
-  return vm_exec(c, ev, ms_self(ev), NULL, NULL, NULL) < 0 ? -1 : 0;
+  return vm_exec(user, ev, ms_self(ev), NULL, NULL, NULL) < 0 ? -1 : 0;
 }
 
 /* Notes that kernel callback (kind, kt, index) runs code c, for native code to replace
@@ -682,7 +676,7 @@ ms_status ms_shift_lower(const ms_shift_program *p, const ms_shift_lower_options
   for (vm_code *c = rt->codes; c; c = c->next) vm_code_fixup(c);
   rt->setups = sls;
   if (opt && opt->native) {
-    sh_native_options no = {opt->cc, 0, opt->emit_c};
+    sh_native_options no = {opt->cc, opt->emit_c};
     ms_error nerr;
     ms_error_clear(&nerr);
     st = sh_native_build(rt, &no, &nerr);

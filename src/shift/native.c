@@ -491,9 +491,6 @@ ms_status sh_native_build(ms_shift_model *rt, const sh_native_options *opt, ms_e
     st = ms_error_set(err, MS_ERR_IO, "native code: cannot write %s", src);
     goto out;
   }
-  if (o.keep_source) {
-    snprintf(rt->native_source, sizeof rt->native_source, "%s", src);
-  }
   /* the compiler word may carry options ("gcc -m64"): split on spaces */
   char ccbuf[256];
   snprintf(ccbuf, sizeof ccbuf, "%s", ccname);
@@ -530,11 +527,10 @@ ms_status sh_native_build(ms_shift_model *rt, const sh_native_options *opt, ms_e
     goto out;
   }
   *api = &napi;
-  int i = 0;
   for (vm_code *c = rt->codes; c; c = c->next) {
-    if (!translatable(c)) continue;
+    if (!c->nid) continue; /* not translated */
     char name[32];
-    snprintf(name, sizeof name, "shn_%d", i++);
+    snprintf(name, sizeof name, "shn_%d", c->nid - 1);
     void *f = dlsym(lib, name);
     /* a function pointer from dlsym (POSIX guarantees the conversion) */
     memcpy(&c->native, &f, sizeof f);
@@ -544,10 +540,10 @@ ms_status sh_native_build(ms_shift_model *rt, const sh_native_options *opt, ms_e
   rebind(rt, lib);
 out:
   free(b.s);
-  if (!o.keep_source) unlink(src);
+  unlink(src);
   unlink(so); /* mapped: the library stays loaded */
   unlink(log);
-  if (!o.keep_source) rmdir(dir);
+  rmdir(dir);
   return st;
 }
 

@@ -7,7 +7,6 @@
 
 typedef struct sh_native_options {
   const char *cc;  /* compiler command ("cc", "gcc -m64"); NULL: $MS_SHIFT_CC, else "cc" */
-  int keep_source; /* 1: leave the generated C file (its path in rt->native_source) */
   const char *emit; /* also write the generated C here (NULL: no) */
 } sh_native_options;
 

@@ -192,7 +192,6 @@ struct ms_shift_model {
   void *native_lib;
   int native_count, native_total; /* code objects translated, code objects in all */
   double native_build_s;          /* wall seconds the C compiler took */
-  char native_source[640];        /* the generated file, when kept */
   char native_error[MS_ERROR_MESSAGE_SIZE]; /* AUTO: why the bytecode runs */
 };
 
