@@ -150,7 +150,7 @@ void hy_rebuild_indicators(ms_world *w) {
         return;
       }
       hy_indicator *in = &w->inds[w->ninds++];
-      *in = (hy_indicator){slot, p->gen, md->trans[k], 0.0, 0.0, true};
+      *in = (hy_indicator){slot, md->trans[k], 0.0, 0.0, true};
     }
   }
   hy_bump_stamp(w);
@@ -247,19 +247,25 @@ ms_status hy_continuous_step(ms_world *w, double h) {
   if (locating) {
     /* Values at the end of the full step; the earliest crossing wins. */
     int first = -1;
+    const size_t nx = w->used[HY_CAT_X] * sizeof(double);
+    bool kept = false;
     for (size_t i = 0; i < w->ninds; i++) {
       hy_indicator *in = &w->inds[i];
       double g1;
       if (indicator_value(w, in, t0 + h, &g1) != MS_OK) return w->status;
       if (!crossed(w->comps[in->slot].type->trans[in->tr].dir, in->value, g1)) continue;
+      if (!kept) memcpy(w->x1, w->x, nx); /* the full step, to come back to */
+      kept = true;
       double ti = h;
       if (locate(w, in, t0, h, in->value, g1, &ti) != MS_OK) return w->status;
       if (ti < tau || first < 0) {
         tau = ti;
         first = (int)i;
       }
-      /* locate() moved x; restore the full step for the remaining indicators. */
-      if (state_at(w, t0, h) != MS_OK) return w->status;
+      /* locate() moved x; back to the full step (what state_at(t0, h) recomputes: RK4
+       * from the same start gives the same bits) for the remaining indicators. */
+      memcpy(w->x, w->x1, nx);
+      hy_bump_stamp(w);
     }
     if (first >= 0 && tau < h && state_at(w, t0, tau) != MS_OK) return w->status;
   }

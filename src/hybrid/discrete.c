@@ -502,8 +502,7 @@ static int find_collective(ms_world *w, search *S, uint32_t slot, int tr) {
   w->nP = 0;
   w->search_nodes = 0;
   hy_sets_fresh(w);
-  const hy_trans *t0 = trans_of(w, slot, tr);
-  if (t0->nsync == 0 && t0->nevents == 0) return push_entry(w, slot, tr); /* a lone edge */
+  /* lone edges (no labels, no items) never come here: hy_discrete_phase takes them */
   if (w->refs_dirty && build_refs(w) != MS_OK) return w->status;
   int k = push_entry(w, slot, tr);
   if (k <= 0) return k;

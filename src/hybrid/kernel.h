@@ -12,6 +12,8 @@
 
 /* Storage category of a variable inside a world's pools. */
 enum { HY_CAT_X = 0, HY_CAT_D, HY_CAT_L, HY_CAT_S, HY_CAT_A, HY_NCAT };
+/* Size of one value of each category's pool (world.c). */
+extern const size_t hy_cat_size[HY_NCAT];
 
 enum { HY_SYNC_LINK = 0, HY_SYNC_SET };
 
@@ -145,7 +147,6 @@ typedef struct hy_comp {
   uint32_t coff;         /* connection block */
   int32_t act;           /* index in the active flow list, or -1 */
   bool alive;
-  bool exiting;
   bool pending_setup;
   uint32_t skip_epoch; /* refs_epoch for which skip_mask holds */
   int32_t skip_mode;   /* mode for which skip_mask holds */
@@ -175,7 +176,6 @@ typedef struct hy_tie {
 
 typedef struct hy_indicator {
   uint32_t slot;
-  uint32_t gen;
   int tr;
   double value; /* at the start of the current step (or at tau0, see below) */
   double tau0;  /* offset into the step where `value` holds (a probe after a reset) */
@@ -264,7 +264,6 @@ struct ms_world {
   ms_world_def def;
   ms_rng rng;
   double t;
-  long nsteps;
   ms_status status;
   char error[MS_ERROR_MESSAGE_SIZE];
   bool started; /* first discrete phase done */
@@ -296,6 +295,7 @@ struct ms_world {
 
   /* integrator buffers, sized cap[HY_CAT_X] */
   double *xa, *xb, *acc, *y0;
+  double *x1;         /* event location: the state at the end of the full step */
   uint32_t *xstamp;   /* algebraic memo: 2*stamp (done) or 2*stamp+1 (in progress) */
   size_t xbuf_cap;
   uint32_t stamp;

@@ -330,30 +330,22 @@ ms_status ms_mode_set_flow(ms_type *t, int mode, ms_flow_fn fn, void *user) {
 }
 
 ms_status ms_mode_add_algebraic(ms_type *t, int mode, int var, ms_alg_fn fn, void *user) {
-  if (t && t->model->finalized && fn && mode >= 0 && mode < t->nmodes) {
-    hy_mode *m = &t->modes[mode]; /* finalised: only an existing definition is replaced */
-    for (int i = 0; i < m->nalg; i++)
-      if (m->alg[i].var == var) {
-        m->alg[i].fn = fn;
-        m->alg[i].user = user;
-        return MS_OK;
-      }
-    return MS_ERR_ARG;
-  }
-  hy_mode *md = mode_of(t, mode);
-  if (!md || !fn || var < 0 || var >= t->nvars) return MS_ERR_ARG;
+  if (!t || !fn || mode < 0 || mode >= t->nmodes) return MS_ERR_ARG;
+  hy_mode *m = &t->modes[mode];
+  for (int i = 0; i < m->nalg; i++)
+    if (m->alg[i].var == var) { /* SHIFT: the last definition wins (also once finalised) */
+      m->alg[i].fn = fn;
+      m->alg[i].user = user;
+      return MS_OK;
+    }
+  hy_mode *md = mode_of(t, mode); /* a new definition: the model must be editable */
+  if (!md || var < 0 || var >= t->nvars) return MS_ERR_ARG;
   if (t->vars[var].kind != MS_VAR_NUMBER)
     return model_fail(t->model, MS_ERR_TYPE, "type %s: algebraic definition of non-number '%s'",
                       t->name, t->vars[var].name);
   if (t->vars[var].role == MS_ROLE_INPUT)
     return model_fail(t->model, MS_ERR_TYPE, "type %s: input '%s' cannot be defined by a flow",
                       t->name, t->vars[var].name);
-  for (int i = 0; i < md->nalg; i++)
-    if (md->alg[i].var == var) { /* SHIFT: the last definition wins */
-      md->alg[i].fn = fn;
-      md->alg[i].user = user;
-      return MS_OK;
-    }
   if (grow_items((void **)&md->alg, &md->capalg, md->nalg, sizeof *md->alg)) return MS_ERR_NOMEM;
   md->alg[md->nalg++] = (hy_alg){var, fn, user};
   /* A variable defined algebraically lives with the continuous values. */

@@ -34,7 +34,6 @@ static ms_world *clone_state(const ms_world *src, size_t *bytes_out) {
   w->def = src->def;
   w->rng = src->rng;
   w->t = src->t;
-  w->nsteps = src->nsteps;
   w->status = src->status;
   memcpy(w->error, src->error, sizeof w->error);
   w->started = src->started;
@@ -64,15 +63,13 @@ static ms_world *clone_state(const ms_world *src, size_t *bytes_out) {
     w->by_type[i].v =
         dup_mem(src->by_type[i].v, sizeof(uint32_t) * src->by_type[i].n, &bytes, &fail);
   }
-  static const size_t sz[HY_NCAT] = {sizeof(double), sizeof(double), sizeof(ms_cid),
-                                     sizeof(hy_set), sizeof(hy_arr)};
   const void *srcp[HY_NCAT] = {src->x, src->d, src->l, src->s, src->a};
   void **dstp[HY_NCAT] = {(void **)&w->x, (void **)&w->d, (void **)&w->l, (void **)&w->s,
                           (void **)&w->a};
   for (int c = 0; c < HY_NCAT; c++) {
     w->used[c] = src->used[c];
     w->cap[c] = src->used[c];
-    *dstp[c] = dup_mem(srcp[c], sz[c] * src->used[c], &bytes, &fail);
+    *dstp[c] = dup_mem(srcp[c], hy_cat_size[c] * src->used[c], &bytes, &fail);
   }
   /* Sets and arrays own their element storage: copy it (and forget it on failure). */
   for (size_t i = 0; i < w->used[HY_CAT_S]; i++) {

@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const size_t cat_size[HY_NCAT] = {sizeof(double), sizeof(double), sizeof(ms_cid),
+const size_t hy_cat_size[HY_NCAT] = {sizeof(double), sizeof(double), sizeof(ms_cid),
                                          sizeof(hy_set), sizeof(hy_arr)};
 
 ms_world_def ms_world_def_default(void) {
@@ -109,7 +109,7 @@ void hy_set_erase(hy_set *s, ms_cid c) {
 ms_status hy_xbuffers_ensure(ms_world *w) {
   size_t need = w->cap[HY_CAT_X];
   if (need <= w->xbuf_cap) return MS_OK;
-  double **bufs[] = {&w->xa, &w->xb, &w->acc, &w->y0};
+  double **bufs[] = {&w->xa, &w->xb, &w->acc, &w->y0, &w->x1};
   for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; i++) {
     double *q = realloc(*bufs[i], need * sizeof(double));
     if (!q) return MS_ERR_NOMEM;
@@ -128,7 +128,7 @@ static ms_status grow_pools(ms_world *w, const ms_type *t) {
   void **pools[HY_NCAT] = {(void **)&w->x, (void **)&w->d, (void **)&w->l, (void **)&w->s,
                            (void **)&w->a};
   for (int c = 0; c < HY_NCAT; c++)
-    if (hy_grow(pools[c], &w->cap[c], w->used[c] + (size_t)t->ncat[c] + 1, cat_size[c]))
+    if (hy_grow(pools[c], &w->cap[c], w->used[c] + (size_t)t->ncat[c] + 1, hy_cat_size[c]))
       return MS_ERR_NOMEM;
   if (hy_grow((void **)&w->cn, &w->cn_cap, w->cn_used + (size_t)t->nconn + 1, sizeof *w->cn))
     return MS_ERR_NOMEM;
@@ -293,8 +293,8 @@ static ms_status compact(ms_world *w) {
     for (int c = 0; c < HY_NCAT; c++) {
       size_t len = (size_t)t->ncat[c];
       if (p->off[c] != used[c] && len)
-        memmove(pools[c] + used[c] * cat_size[c], pools[c] + p->off[c] * cat_size[c],
-                len * cat_size[c]);
+        memmove(pools[c] + used[c] * hy_cat_size[c], pools[c] + p->off[c] * hy_cat_size[c],
+                len * hy_cat_size[c]);
       if (c == HY_CAT_X && p->off[c] != used[c] && len)
         memmove(w->xstamp + used[c], w->xstamp + p->off[c], len * sizeof *w->xstamp);
       p->off[c] = (uint32_t)used[c];
@@ -455,6 +455,7 @@ void hy_world_free_contents(ms_world *w) {
   free(w->xb);
   free(w->acc);
   free(w->y0);
+  free(w->x1);
   free(w->xstamp);
   free(w->active);
   free(w->kbuf);
@@ -509,7 +510,6 @@ static ms_status step_by(ms_world *w, double h) {
   if (w->has_hooks && w->hooks.before_step && w->hooks.before_step(w, w->hooks.user) < 0)
     return hy_fail(w, MS_ERR_CALLBACK, "before_step hook stopped the run at t=%.17g", w->t);
   if (hy_continuous_step(w, h) != MS_OK) return w->status;
-  w->nsteps++;
   if (w->ncsv) hy_trace_csv_rows(w);
   if (w->has_hooks && w->hooks.after_step && w->hooks.after_step(w, w->hooks.user) < 0)
     return hy_fail(w, MS_ERR_CALLBACK, "after_step hook stopped the run at t=%.17g", w->t);
@@ -768,7 +768,7 @@ double ms_world_bytes_per_component(const ms_world *w) {
   /* Per live component: its pool entries, the integrator buffers, its slot record and
    * its entry in the active list and the order and type lists. */
   double bytes = 0.0;
-  for (int c = 0; c < HY_NCAT; c++) bytes += (double)w->used[c] * (double)cat_size[c];
+  for (int c = 0; c < HY_NCAT; c++) bytes += (double)w->used[c] * (double)hy_cat_size[c];
   bytes += (double)w->used[HY_CAT_X] * (4.0 * sizeof(double) + sizeof(uint32_t));
   bytes += (double)w->cn_used * sizeof(hy_conn);
   bytes += (double)w->nlive * (sizeof(hy_comp) + 2.0 * sizeof(uint32_t));

@@ -86,6 +86,26 @@ static int vhas(vm_vec *v, vm_val x) {
   return 0;
 }
 
+/* A new scratch vector with the components of t and its subtypes (components(T)), or
+ * -1 without memory. */
+static int vcomponents(ms_shift_model *rt, ms_eval *ev, const ms_type *t) {
+  int vi = vnew(rt);
+  if (vi < 0) return -1;
+  size_t n = ms_components_count(ev, t);
+  vm_vec *v = &rt->scr[vi];
+  if (n > v->cap) { /* grows while warming up only */
+    vm_val *p = realloc(v->v, n * sizeof *p);
+    if (!p) return -1;
+    v->v = p;
+    v->cap = (uint32_t)n;
+  }
+  /* the cells are 8-byte unions holding an ms_cid: the list is written in place */
+  _Static_assert(sizeof(vm_val) == sizeof(ms_cid), "vm_val holds an ms_cid exactly");
+  v->n = (uint32_t)ms_components_list(ev, t, (ms_cid *)(void *)v->v, n);
+  v->hn = 0;
+  return vi;
+}
+
 /* ---------------------------------------------------------- interpreter -- */
 
 double vm_builtin1(int b, double a) {
@@ -413,21 +433,8 @@ int vm_run(const vm_code *c, ms_eval *ev, ms_cid self, const double *x, double *
         break;
       }
       case OP_VCOMP: {
-        int vi = vnew(rt);
+        int vi = vcomponents(rt, ev, c->p[I->k]);
         if (vi < 0) goto nomem;
-        const ms_type *t = c->p[I->k];
-        size_t n = ms_components_count(ev, t);
-        vm_vec *v = &rt->scr[vi];
-        if (n > v->cap) { /* grows while warming up only */
-          vm_val *p = realloc(v->v, n * sizeof *p);
-          if (!p) goto nomem;
-          v->v = p;
-          v->cap = (uint32_t)n;
-        }
-        /* the cells are 8-byte unions holding an ms_cid: the list is written in place */
-        _Static_assert(sizeof(vm_val) == sizeof(ms_cid), "vm_val holds an ms_cid exactly");
-        v->n = (uint32_t)ms_components_list(ev, t, (ms_cid *)(void *)v->v, n);
-        v->hn = 0;
         r[I->d].u = (uint64_t)vi;
         break;
       }
@@ -585,10 +592,10 @@ int vm_run(const vm_code *c, ms_eval *ev, ms_cid self, const double *x, double *
         break;
       }
       case OP_WMIRROR: {
-        const ms_type *t = c->p[I->a];
-        size_t n = ms_components_count(ev, t);
-        for (size_t i = 0; i < n; i++) {
-          ms_cid cid = ms_components_at(ev, t, i);
+        int vi = vcomponents(rt, ev, c->p[I->a]);
+        if (vi < 0) goto nomem;
+        for (uint32_t i = 0; i < rt->scr[vi].n; i++) {
+          ms_cid cid = rt->scr[vi].v[i].c;
           if (vm_write_ref(ev, rt, I->d, cid, I->k, r[I->b]) != MS_OK) {
             rc = -1;
             goto done;
