@@ -27,4 +27,17 @@ void *__wrap_realloc(void *p, size_t n) {
   ms_bench_allocs += ms_bench_counting;
   return __real_realloc(p, n);
 }
+
+/* World hooks (ms_hooks before_step, after_step) counting inside steps only. */
+typedef struct ms_world ms_world;
+static inline int ms_bench_count_on(ms_world *w, void *u) {
+  (void)w, (void)u;
+  ms_bench_counting = 1;
+  return 0;
+}
+static inline int ms_bench_count_off(ms_world *w, void *u) {
+  (void)w, (void)u;
+  ms_bench_counting = 0;
+  return 0;
+}
 #endif

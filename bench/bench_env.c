@@ -4,12 +4,7 @@
 #include <time.h>
 
 #include <mobshift/environment.h>
-
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
+#include "bench_clock.h"
 
 int main(void) {
   ms_wave_spectrum_def sd;
@@ -27,13 +22,13 @@ int main(void) {
   ms_wave_eval ev;
   if (ms_wave_eval_init(&ev, &sw, 10.0, 20.0, 0.0, dt, NULL)) return 1;
   volatile double sink = 0;
-  double t0 = now();
+  double t0 = wall_now();
   for (int i = 0; i < steps; i++) sink += ms_wave_eval_elevation(&ev, i * dt);
-  double inc = (now() - t0) / steps;
+  double inc = (wall_now() - t0) / steps;
   const int dsteps = 2000;
-  t0 = now();
+  t0 = wall_now();
   for (int i = 0; i < dsteps; i++) sink += ms_seaway_elevation(&sw, 10.0, 20.0, i * dt);
-  double dir = (now() - t0) / dsteps;
+  double dir = (wall_now() - t0) / dsteps;
   printf("env_wave_elevation n=%d incremental_ns_per_stage=%.0f direct_ns_per_stage=%.0f "
          "speedup=%.1f\n", sw.n, inc * 1e9, dir * 1e9, dir / inc);
 
@@ -42,24 +37,24 @@ int main(void) {
   ms_drift_table tab = {2, 2, om, be, co};
   ms_drift dr;
   if (ms_drift_init(&dr, &tab, &sw, NULL)) return 1;
-  t0 = now();
+  t0 = wall_now();
   for (int i = 0; i < steps; i++) {
     double f[3];
     ms_drift_slow(&dr, &ev, (steps + i) * dt, 0.3, f);
     sink += f[0];
   }
-  printf("env_drift_slow n=%d ns_per_stage=%.0f\n", sw.n, (now() - t0) / steps * 1e9);
+  printf("env_drift_slow n=%d ns_per_stage=%.0f\n", sw.n, (wall_now() - t0) / steps * 1e9);
 
   ms_wind_def nd = ms_wind_def_default();
   ms_wind wind;
   ms_wind_eval wev;
   if (ms_wind_init(&wind, &nd, NULL) || ms_wind_eval_init(&wev, &wind, 0.0, dt, NULL)) return 1;
-  t0 = now();
+  t0 = wall_now();
   for (int i = 0; i < steps; i++) sink += ms_wind_eval_speed(&wev, i * dt);
-  inc = (now() - t0) / steps;
-  t0 = now();
+  inc = (wall_now() - t0) / steps;
+  t0 = wall_now();
   for (int i = 0; i < dsteps; i++) sink += ms_wind_speed(&wind, i * dt);
-  dir = (now() - t0) / dsteps;
+  dir = (wall_now() - t0) / dsteps;
   printf("env_wind_speed n=%d incremental_ns_per_stage=%.0f direct_ns_per_stage=%.0f "
          "speedup=%.1f\n", wind.n, inc * 1e9, dir * 1e9, dir / inc);
   (void)sink;

@@ -12,6 +12,7 @@
 #include <mobshift/hybrid.h>
 
 #include "alloc_count.h"
+#include "bench_clock.h"
 
 typedef struct model {
   ms_model *m;
@@ -121,34 +122,6 @@ static void build(void) {
   }
 }
 
-static int before_step(ms_world *w, void *u) {
-  (void)w;
-  (void)u;
-  ms_bench_counting = 1;
-  return 0;
-}
-
-static int after_step(ms_world *w, void *u) {
-  (void)w;
-  (void)u;
-  ms_bench_counting = 0;
-  return 0;
-}
-
-/* CPU time of this process: the figure is per core, and other processes on a shared
- * machine must not count against it. Wall time is printed beside it. */
-static double cpu_now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static double wall_now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static void run(long n, long steps) {
   ms_world_def d = ms_world_def_default();
   d.step = 0.01;
@@ -165,7 +138,7 @@ static void run(long n, long steps) {
     if (i % 2 == 0) ms_world_set_add(w, ctl, M.members, v);
   }
   ms_world_settle(w);
-  ms_hooks hooks = {before_step, after_step, NULL, NULL, NULL};
+  ms_hooks hooks = {ms_bench_count_on, ms_bench_count_off, NULL, NULL, NULL};
   ms_world_set_hooks(w, &hooks);
   ms_bench_allocs = 0;
   long tr0 = ms_world_transitions(w);

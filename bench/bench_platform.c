@@ -7,12 +7,7 @@
 #include <time.h>
 
 #include <mobshift/platform.h>
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "bench_clock.h"
 
 enum { NF = 40, NH = 36, NFREQ = 50, NDIR = 12, NC = NFREQ * NDIR, NPTS = 4 };
 
@@ -46,13 +41,13 @@ int main(void) {
   double x[6] = {1, 2, 0.3, 0.5, -0.2, 0.001}, dx[6], vc[2] = {0.4, -0.3},
          tau[3] = {1e5, 2e4, 1e6};
   double sink = 0;
-  double t0 = now_s();
+  double t0 = wall_now();
   for (long i = 0; i < ncall; i++) {
     x[2] = 0.3 + 1e-7 * (double)i;
     ms_platform_rhs(p, 0.0, x, vc, tau, dx);
     sink += dx[3];
   }
-  double rhs_ns = (now_s() - t0) / (double)ncall * 1e9;
+  double rhs_ns = (wall_now() - t0) / (double)ncall * 1e9;
 
   /* WF: 50 frequencies x 12 directions, fixed step 0.1 s, slowly moving module. */
   static double amp[NC], w[NC], k[NC], dir[NC], ph[NC];
@@ -71,7 +66,7 @@ int main(void) {
   const double pts[NPTS][3] = {{150, 0, -20}, {-150, 0, -20}, {0, 60, -20}, {0, -60, -20}};
   const int nstep = 20000;
   double lf[6] = {0, 0, 0.2, 0.1, 0.0, 1e-4};
-  t0 = now_s();
+  t0 = wall_now();
   for (int n = 0; n < nstep; n++) {
     double t = 0.1 * n;
     lf[0] = 0.1 * t, lf[2] = 0.2 + 1e-4 * t; /* drifts; heading moves past the tolerance */
@@ -83,7 +78,7 @@ int main(void) {
       sink += pos[2] + vel[2] + acc[2];
     }
   }
-  double wf_us = (now_s() - t0) / nstep * 1e6;
+  double wf_us = (wall_now() - t0) / nstep * 1e6;
   printf(
       "platform_rhs ns_per_call=%.1f wf_us_per_step=%.2f components=%d points=%d "
       "rao_refreshes=%ld checksum=%.3e\n",

@@ -24,6 +24,7 @@
 #include <mobshift/shift.h>
 
 #include "alloc_count.h"
+#include "bench_clock.h"
 
 /* The SHIFT program: models/shift/road.hs, N given to its preprocessor. */
 #define ROAD MS_SOURCE_DIR "/models/shift/road.hs"
@@ -159,28 +160,10 @@ static void capi_build(capi *k) {
   K = k;
 }
 
-static double cpu_now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int before_step(ms_world *w, void *u) {
-  (void)w, (void)u;
-  ms_bench_counting = 1;
-  return 0;
-}
-
-static int after_step(ms_world *w, void *u) {
-  (void)w, (void)u;
-  ms_bench_counting = 0;
-  return 0;
-}
-
 /* Runs `steps` steps of world w; returns CPU seconds. */
 static double timed(ms_world *w, long steps, long *transitions) {
   ms_world_settle(w);
-  ms_hooks hooks = {before_step, after_step, NULL, NULL, NULL};
+  ms_hooks hooks = {ms_bench_count_on, ms_bench_count_off, NULL, NULL, NULL};
   ms_world_set_hooks(w, &hooks);
   long t0 = ms_world_transitions(w);
   double c0 = cpu_now();
