@@ -25,13 +25,6 @@ static void check_usage(FILE *out) {
           MS_DIAGS_DEFAULT_LIMIT);
 }
 
-static void print_diags(const ms_diags *d) {
-  for (int i = 0; i < d->count; i++) fprintf(stderr, "%s\n", d->items[i].message);
-  if (d->total > d->count)
-    fprintf(stderr, "... %d more error%s not shown\n", d->total - d->count,
-            d->total - d->count == 1 ? "" : "s");
-}
-
 static void kinds_list(char *buf, size_t n) {
   size_t k = 0;
   buf[0] = '\0';
@@ -83,7 +76,7 @@ static int check_file(const char *path, int max_errors) {
 
 done:
   if (bad) {
-    print_diags(&d);
+    ms_diags_print(&d, stderr);
     fprintf(stderr, "%s: %d error%s\n", path, d.total, d.total == 1 ? "" : "s");
   } else {
     printf("%s: ok\n", path);

@@ -125,7 +125,7 @@ static int load_natives(const char *module_path, const char *env_path, double st
   ms_mob_env_def ed = ms_mob_env_def_default();
   int bad = ms_mob_module_read(module_path, &md, &diags, &err) != MS_OK ||
             ms_mob_env_read(env_path, &ed, &diags, &err) != MS_OK;
-  for (int i = 0; i < diags.count; i++) fprintf(stderr, "%s\n", diags.items[i].message);
+  ms_diags_print(&diags, stderr);
   if (bad && diags.count == 0) fprintf(stderr, "%s\n", err.message);
   ms_diags_free(&diags);
   if (bad) return -1;

@@ -187,8 +187,7 @@ static void print_diags(const ms_diags *d, const ms_error *err) {
     fprintf(stderr, "%s\n", err->message);
     return;
   }
-  for (int i = 0; i < d->count; i++) fprintf(stderr, "%s\n", d->items[i].message);
-  if (d->total > d->count) fprintf(stderr, "... %d more errors\n", d->total - d->count);
+  ms_diags_print(d, stderr);
 }
 
 static int parse_number(const char *opt, const char *s, double *v) {

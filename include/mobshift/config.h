@@ -20,6 +20,7 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdio.h>
 
 #include <mobshift/status.h>
 
@@ -53,6 +54,9 @@ typedef struct ms_diags {
 void ms_diags_init(ms_diags *diags, int limit);
 /* Frees the stored diagnostics (the limit is kept). diags may be NULL. */
 void ms_diags_free(ms_diags *diags);
+/* Prints the stored diagnostics, one per line, then "... N more error(s) not shown"
+ * when some were past the limit. */
+void ms_diags_print(const ms_diags *diags, FILE *out);
 /* Appends a diagnostic (counted always, stored while under the limit); the message is
  * printf-formatted and prefixed by "file:line:col: " (line 0: "file: "). Returns
  * status. diags may be NULL. */

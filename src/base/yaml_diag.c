@@ -14,6 +14,13 @@ void ms_diags_init(ms_diags *diags, int limit) {
   diags->limit = limit;
 }
 
+void ms_diags_print(const ms_diags *diags, FILE *out) {
+  if (!diags) return;
+  for (int i = 0; i < diags->count; i++) fprintf(out, "%s\n", diags->items[i].message);
+  int more = diags->total - diags->count;
+  if (more > 0) fprintf(out, "... %d more error%s not shown\n", more, more == 1 ? "" : "s");
+}
+
 void ms_diags_free(ms_diags *diags) {
   if (!diags) return;
   free(diags->items);
