@@ -13,6 +13,8 @@ packages=(
   chromium fonts-dejavu-core     # tests/cli/report.sh: the report in headless Chromium
   clang libclang-rt-14-dev       # libFuzzer and sanitizers for the fuzz targets
   openmpi-bin libopenmpi-dev sqlite3 # make mpi (mpirun); the plan tests compare stores
+  python3 python3-numpy python3-pandas python3-pytest python3-pip # python/ package and its tests
+  help2man bash-completion       # man pages from --help; completion installed with the tool
 )
 # shellcheck disable=SC2206
 packages+=(${MS_DEPS_EXTRA:-})
