@@ -46,17 +46,25 @@ find_library(MATH_LIB m)
 
 # One static library per layer; each links only to the layers below it
 # (ARCHITECTURE.md §1). Sources are found by folder, so a new file needs no edit here.
+# Each layer's sources compile once, into an object library ms_<layer>_objs; the
+# layer's static library and the installed libmobshift.so / libmobshift.a
+# (cmake/ms_library.cmake) are all made of those objects.
 function(ms_layer name)
   cmake_parse_arguments(L "" "" "DEPS" ${ARGN})
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.c)
+  set(incs ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
   if(srcs)
-    add_library(ms_${name} STATIC ${srcs})
-    target_include_directories(ms_${name} PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
+    add_library(ms_${name}_objs OBJECT ${srcs})
+    target_include_directories(ms_${name}_objs PUBLIC ${incs})
+    target_link_libraries(ms_${name}_objs PUBLIC ${L_DEPS})
+    set_target_properties(ms_${name}_objs PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    add_library(ms_${name} STATIC $<TARGET_OBJECTS:ms_${name}_objs>)
+    target_include_directories(ms_${name} PUBLIC ${incs})
     target_link_libraries(ms_${name} PUBLIC ${L_DEPS})
-    set_target_properties(ms_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    set_property(GLOBAL APPEND PROPERTY MS_LAYER_OBJECTS $<TARGET_OBJECTS:ms_${name}_objs>)
   else() # a layer not written yet
     add_library(ms_${name} INTERFACE)
-    target_include_directories(ms_${name} INTERFACE ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
+    target_include_directories(ms_${name} INTERFACE ${incs})
     target_link_libraries(ms_${name} INTERFACE ${L_DEPS})
   endif()
 endfunction()
@@ -67,8 +75,12 @@ ms_layer(mob    DEPS ms_hybrid)
 ms_layer(shift  DEPS ms_hybrid ms_mob)
 ms_layer(eval   DEPS ms_mob ms_shift PkgConfig::SQLITE)
 
+# What the tests, the benchmarks and the CLI link: the layers' static libraries.
 add_library(mobshift INTERFACE)
 target_link_libraries(mobshift INTERFACE ms_eval ms_shift ms_mob ms_hybrid ms_base)
+
+# The installed libraries: libmobshift.so (public API only) and libmobshift.a.
+include(cmake/ms_library.cmake)
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/mobshift/*.c)
 if(NOT MS_WITH_MPI) # the MPI scheduler only in the MPI variant (docs/eval.md)
