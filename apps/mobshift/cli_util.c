@@ -1,10 +1,11 @@
 /* Small helpers shared by the sub-commands: output files written under a temporary
  * name and renamed into place, signals (interruption at a step boundary, crashes),
  * strict number parsing with overflow checks, output directories, diagnostics, CPU
- * time. One implementation serves run, simulate, shift and hydro. */
+ * time, and the one option grammar of every command. */
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -547,4 +548,117 @@ void ms_cli_file_kind(const char *path, char *kind, size_t n) {
   const char *text = ms_yaml_node_type(k) == MS_YAML_SCALAR ? ms_yaml_node_text(k, NULL) : NULL;
   if (text) snprintf(kind, n, "%s", text);
   ms_yaml_doc_close(doc);
+}
+
+/* ------------------------------------------------------------ options -- */
+
+void ms_cli_args_init(ms_cli_args *a, const char *cmd, int argc, char **argv,
+                      const ms_cli_opt *opts) {
+  memset(a, 0, sizeof *a);
+  a->cmd = cmd, a->argc = argc, a->argv = argv, a->opts = opts, a->next = 1;
+}
+
+int ms_cli_usage_error(const char *cmd, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  fprintf(stderr, "mobshift %s: ", cmd);
+  vfprintf(stderr, fmt, ap);
+  fputc('\n', stderr);
+  va_end(ap);
+  return 2;
+}
+
+/* The table's entry spelled name (n characters), or NULL. */
+static const ms_cli_opt *opt_find(const ms_cli_opt *opts, const char *name, size_t n) {
+  for (const ms_cli_opt *o = opts; o && o->name; o++) {
+    if (strlen(o->name) == n && !strncmp(o->name, name, n)) return o;
+    if (o->alias && strlen(o->alias) == n && !strncmp(o->alias, name, n)) return o;
+  }
+  return NULL;
+}
+
+/* A long option: --name, --name=value or --name value. */
+static int args_long(ms_cli_args *a, const char *arg) {
+  const char *eq = strchr(arg, '=');
+  size_t n = eq ? (size_t)(eq - arg) : strlen(arg);
+  const ms_cli_opt *o = opt_find(a->opts, arg, n);
+  if (!o && n == 6 && !strncmp(arg, "--help", 6) && !eq) return MS_CLI_ARG_HELP;
+  if (!o) {
+    ms_cli_usage_error(a->cmd, "unknown option '%.*s' (see mobshift %s --help)", (int)n, arg,
+                       a->cmd);
+    return MS_CLI_ARG_ERROR;
+  }
+  a->opt = o->name;
+  if (!o->takes_value) {
+    if (eq) {
+      ms_cli_usage_error(a->cmd, "%s takes no value, got '%s'", o->name, arg);
+      return MS_CLI_ARG_ERROR;
+    }
+    return o->id;
+  }
+  if (eq) {
+    a->value = eq + 1;
+  } else if (a->next < a->argc) {
+    a->value = a->argv[a->next++]; /* taken whatever it is: "-" or "-3" */
+  } else {
+    ms_cli_usage_error(a->cmd, "%s needs a value", o->name);
+    return MS_CLI_ARG_ERROR;
+  }
+  return o->id;
+}
+
+/* A one-letter option: -x, -xVALUE or -x VALUE (a longer "-word" is looked up whole). */
+static int args_short(ms_cli_args *a, const char *arg) {
+  const ms_cli_opt *o = opt_find(a->opts, arg, strlen(arg));
+  if (!o && arg[2] != '\0') {
+    o = opt_find(a->opts, arg, 2);
+    if (o && !o->takes_value) o = NULL; /* flags are not bundled */
+    if (o) {
+      a->opt = o->name, a->value = arg + 2;
+      return o->id;
+    }
+  }
+  if (!o && !strcmp(arg, "-h")) return MS_CLI_ARG_HELP;
+  if (!o) {
+    ms_cli_usage_error(a->cmd, "unknown option '%s' (see mobshift %s --help)", arg, a->cmd);
+    return MS_CLI_ARG_ERROR;
+  }
+  a->opt = o->name;
+  if (!o->takes_value) return o->id;
+  if (a->next >= a->argc) {
+    ms_cli_usage_error(a->cmd, "%s needs a value", o->name);
+    return MS_CLI_ARG_ERROR;
+  }
+  a->value = a->argv[a->next++];
+  return o->id;
+}
+
+int ms_cli_args_next(ms_cli_args *a) {
+  a->value = NULL, a->opt = NULL;
+  if (a->next >= a->argc) return MS_CLI_ARG_END;
+  const char *arg = a->argv[a->next++];
+  if (!a->options_done && !strcmp(arg, "--")) {
+    a->options_done = 1;
+    return ms_cli_args_next(a);
+  }
+  if (a->options_done || arg[0] != '-' || arg[1] == '\0') {
+    a->value = arg;
+    return MS_CLI_ARG_POSITIONAL;
+  }
+  return arg[1] == '-' ? args_long(a, arg) : args_short(a, arg);
+}
+
+int ms_cli_out_dir_ok(const char *cmd, const char *opt, const char *dir) {
+  if (!dir || !*dir) {
+    ms_cli_usage_error(cmd, "%s needs a folder name, got ''", opt);
+    return 0;
+  }
+  if (!strcmp(dir, "-")) {
+    ms_cli_usage_error(cmd,
+                       "%s names a folder (several files are written there); '-' (standard "
+                       "output) is only for a single file",
+                       opt);
+    return 0;
+  }
+  return 1;
 }

@@ -198,79 +198,87 @@ static void write_summary(FILE *f, const table *t, int csv) {
 /* The outputs in --out DIR (a previous run's are removed before a new one writes). */
 static const char *const sim_outputs[] = {"timeseries.csv", "summary.csv"};
 
-int ms_cmd_simulate(int argc, char **argv) {
-  const char *module_path = NULL, *env_path = NULL, *out_dir = NULL;
-  double duration = 3 * 3600.0, dt = 0.5, spring[3] = {0, 0, 0};
-  int have_spring = 0, quiet = 0;
-  long seed = -1, every = 1;
-  for (int i = 1; i < argc; i++) {
-    const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-      simulate_usage(stdout);
-      return 0;
-    } else if (!strcmp(a, "--quiet")) {
-      quiet = 1;
-    } else if (!strcmp(a, "--env") || !strcmp(a, "--out")) {
-      if (!v) {
-        fprintf(stderr, "mobshift simulate: %s needs a value\n", a);
-        return 2;
-      }
-      if (!strcmp(a, "--env"))
-        env_path = v;
-      else
-        out_dir = v;
-      i++;
-    } else if (!strcmp(a, "--duration")) {
-      if (!ms_cli_parse_duration("simulate", a, v, 1, &duration)) return 2;
-      i++;
-    } else if (!strcmp(a, "--dt")) {
-      if (!ms_cli_parse_double("simulate", a, v, &dt)) return 2;
-      if (!(dt > 0) || dt > 60) {
-        fprintf(stderr, "mobshift simulate: --dt must be in (0, 60] s\n");
-        return 2;
-      }
-      i++;
-    } else if (!strcmp(a, "--spring")) {
-      char buf[256];
-      int ok = v && strlen(v) < sizeof buf;
-      if (ok) snprintf(buf, sizeof buf, "%s", v);
-      char *p = buf;
-      for (int k = 0; k < 3 && ok; k++) {
-        char *comma = strchr(p, ',');
-        if ((k < 2) != (comma != NULL)) ok = 0;
-        if (comma) *comma = '\0';
-        if (ok && (!ms_cli_parse_double("simulate", "--spring", p, &spring[k]) || spring[k] < 0))
-          ok = 0;
-        if (comma) p = comma + 1;
-      }
-      if (!ok) {
-        fprintf(stderr, "mobshift simulate: --spring needs KX,KY,KPSI (three numbers >= 0)\n");
-        return 2;
-      }
-      have_spring = 1;
-      i++;
-    } else if (!strcmp(a, "--seed") || !strcmp(a, "--every")) {
-      long x;
-      if (!ms_cli_parse_long("simulate", a, v, a[2] == 's' ? 0 : 1, 2147483647L, &x)) return 2;
-      if (a[2] == 's')
-        seed = x;
-      else
-        every = x;
-      i++;
-    } else if (a[0] == '-' && a[1]) {
-      fprintf(stderr, "mobshift simulate: unknown option '%s' (see --help)\n", a);
-      return 2;
-    } else if (!module_path) {
-      module_path = a;
-    } else {
-      fprintf(stderr, "mobshift simulate: one module file only ('%s')\n", a);
-      return 2;
+enum { SIM_ENV, SIM_OUT, SIM_DURATION, SIM_DT, SIM_SPRING, SIM_SEED, SIM_EVERY, SIM_QUIET };
+
+static const ms_cli_opt sim_opts[] = {
+    {"--env", NULL, 1, SIM_ENV},       {"--out", NULL, 1, SIM_OUT},
+    {"--duration", NULL, 1, SIM_DURATION}, {"--dt", NULL, 1, SIM_DT},
+    {"--spring", NULL, 1, SIM_SPRING}, {"--seed", NULL, 1, SIM_SEED},
+    {"--every", NULL, 1, SIM_EVERY},   {"--quiet", NULL, 0, SIM_QUIET},
+    {NULL, NULL, 0, 0}};
+
+/* KX,KY,KPSI: three numbers >= 0; 0 with a message. */
+static int parse_spring(const char *v, double spring[3]) {
+  char buf[256];
+  int ok = v && strlen(v) < sizeof buf;
+  if (ok) snprintf(buf, sizeof buf, "%s", v);
+  char *p = buf;
+  for (int k = 0; k < 3 && ok; k++) {
+    char *comma = strchr(p, ',');
+    if ((k < 2) != (comma != NULL)) ok = 0;
+    if (comma) *comma = '\0';
+    if (ok && (!ms_cli_parse_double("simulate", "--spring", p, &spring[k]) || spring[k] < 0))
+      ok = 0;
+    if (comma) p = comma + 1;
+  }
+  if (!ok) fprintf(stderr, "mobshift simulate: --spring needs KX,KY,KPSI (three numbers >= 0)\n");
+  return ok;
+}
+
+typedef struct sim_args {
+  const char *module_path, *env_path, *out_dir;
+  double duration, dt, spring[3];
+  int have_spring, quiet;
+  long seed, every;
+} sim_args;
+
+/* One option's value into s; 0 after a message (a usage error). */
+static int sim_option(sim_args *s, int id, const char *opt, const char *v) {
+  switch (id) {
+    case SIM_ENV: s->env_path = v; return 1;
+    case SIM_OUT: s->out_dir = v; return ms_cli_out_dir_ok("simulate", opt, v);
+    case SIM_DURATION: return ms_cli_parse_duration("simulate", opt, v, 1, &s->duration);
+    case SIM_DT:
+      if (!ms_cli_parse_duration("simulate", opt, v, 1, &s->dt)) return 0;
+      if (s->dt > 60) return fprintf(stderr, "mobshift simulate: --dt must be in (0, 60] s\n"), 0;
+      return 1;
+    case SIM_SPRING: return s->have_spring = parse_spring(v, s->spring);
+    case SIM_SEED: return ms_cli_parse_long("simulate", opt, v, 0, 2147483647L, &s->seed);
+    case SIM_EVERY: return ms_cli_parse_long("simulate", opt, v, 1, 2147483647L, &s->every);
+    case SIM_QUIET: s->quiet = 1; return 1;
+  }
+  return 0;
+}
+
+/* The command line into s: 0 go on, else the exit status (0 after --help, 2 usage). */
+static int sim_parse(int argc, char **argv, sim_args *s, int *exit_status) {
+  *s = (sim_args){.duration = 3 * 3600.0, .dt = 0.5, .seed = -1, .every = 1};
+  ms_cli_args a;
+  ms_cli_args_init(&a, "simulate", argc, argv, sim_opts);
+  for (int id; (id = ms_cli_args_next(&a)) != MS_CLI_ARG_END;) {
+    if (id == MS_CLI_ARG_HELP) return simulate_usage(stdout), *exit_status = 0, 1;
+    if (id == MS_CLI_ARG_ERROR) return *exit_status = 2, 1;
+    if (id == MS_CLI_ARG_POSITIONAL) {
+      if (s->module_path)
+        return *exit_status = ms_cli_usage_error("simulate", "one module file only ('%s')",
+                                                 a.value), 1;
+      s->module_path = a.value;
+    } else if (!sim_option(s, id, a.opt, a.value)) {
+      return *exit_status = 2, 1;
     }
   }
-  if (!module_path || !env_path) {
-    simulate_usage(stderr);
-    return 2;
-  }
+  if (!s->module_path || !s->env_path) return simulate_usage(stderr), *exit_status = 2, 1;
+  return 0;
+}
+
+int ms_cmd_simulate(int argc, char **argv) {
+  sim_args s;
+  int status;
+  if (sim_parse(argc, argv, &s, &status)) return status;
+  const char *module_path = s.module_path, *env_path = s.env_path, *out_dir = s.out_dir;
+  double duration = s.duration, dt = s.dt, *spring = s.spring;
+  int have_spring = s.have_spring, quiet = s.quiet;
+  long seed = s.seed, every = s.every;
   long n_steps;
   if (!ms_cli_step_count("simulate", duration, dt, &n_steps)) return 2;
   ms_cli_signals_install("simulate", NULL);
@@ -305,7 +313,7 @@ int ms_cmd_simulate(int argc, char **argv) {
     ms_cli_print_diags(&diags, &err);
     goto done;
   }
-  if (have_spring) memcpy(md.station.spring, spring, sizeof spring);
+  if (have_spring) memcpy(md.station.spring, spring, sizeof md.station.spring);
   if (seed >= 0) ed.seed = (int)seed;
   if (ms_mob_module_create(&md, &mod, &err) || ms_mob_env_create(&ed, &env, &err) ||
       ms_mob_system_create(mod, env, dt, &sys, &err)) {

@@ -123,6 +123,54 @@ void ms_cli_file_kind(const char *path, char *kind, size_t n);
 int ms_cli_run_helper(const char *cmd, const char *prog, const char *script, int out_fd,
                       const char *err_path, double wall_s, int *exec_errno);
 
+/* Options of a command, one grammar for all (docs/cli.md): `--name value` and
+ * `--name=value` alike; a one-letter option also as `-jVALUE`; `--` ends the options;
+ * `-` alone is an argument (standard output or input); -h and --help are known to every
+ * command. Names are matched whole, never abbreviated. */
+typedef struct ms_cli_opt {
+  const char *name;  /* "--env", or a one-letter "-j" */
+  const char *alias; /* another spelling ("-o" beside "--out"), or NULL */
+  int takes_value;   /* 1: needs a value; 0: a flag */
+  int id;            /* returned by ms_cli_args_next, >= 0 */
+} ms_cli_opt;
+
+/* What ms_cli_args_next returns beside an option's id. */
+enum {
+  MS_CLI_ARG_END = -1,        /* no argument left */
+  MS_CLI_ARG_POSITIONAL = -2, /* an argument that is no option, in value */
+  MS_CLI_ARG_HELP = -3,       /* -h or --help */
+  MS_CLI_ARG_ERROR = -4       /* said on stderr: a usage error (exit 2) */
+};
+
+/* The state of one walk over a command's arguments. */
+typedef struct ms_cli_args {
+  const char *cmd;         /* for messages: "run", "plan run" */
+  int argc;                /* argv[0] is the command's name, not read */
+  char **argv;
+  const ms_cli_opt *opts;  /* the table, ended by an entry whose name is NULL */
+  int next;                /* the index of the next argument */
+  int options_done;        /* after "--": only positional arguments */
+  const char *value;       /* the option's value, or the positional argument */
+  const char *opt;         /* the option's canonical name (for messages), or NULL */
+} ms_cli_args;
+
+/* Starts a walk over argv[1..argc-1] with the options in opts (NULL-name terminated). */
+void ms_cli_args_init(ms_cli_args *a, const char *cmd, int argc, char **argv,
+                      const ms_cli_opt *opts);
+/* The next argument: an option's id (its value in a->value, NULL for a flag, its name in
+ * a->opt), MS_CLI_ARG_POSITIONAL, MS_CLI_ARG_HELP, MS_CLI_ARG_END, or MS_CLI_ARG_ERROR
+ * after a message (an unknown option, a missing value, a value given to a flag). */
+int ms_cli_args_next(ms_cli_args *a);
+/* A usage error about an option of the walk ("mobshift CMD: MESSAGE"); returns 2. */
+int ms_cli_usage_error(const char *cmd, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+/* An output folder given to opt: "-" (standard output) is refused with a message, as
+ * is an empty name; 1 when dir may be used. */
+int ms_cli_out_dir_ok(const char *cmd, const char *opt, const char *dir);
+
 /* Strict numbers: a plain decimal (no hex, inf, nan, spaces or trailing characters),
  * finite, not overflowing or underflowing; 0 with a message naming cmd and opt. */
 int ms_cli_parse_double(const char *cmd, const char *opt, const char *s, double *v);
