@@ -270,46 +270,64 @@ typedef struct run run;
 
 /* ---------------------------------------------------------------- command -- */
 
+enum {
+  RUN_ENV,
+  RUN_SCENARIO,
+  RUN_DP,
+  RUN_OUT,
+  RUN_DURATION,
+  RUN_DT,
+  RUN_WARMUP,
+  RUN_SEED,
+  RUN_EVERY,
+  RUN_SUPERVISOR,
+  RUN_QUIET
+};
+
+static const ms_cli_opt run_opts_table[] = {
+    {"--env", NULL, 1, RUN_ENV},         {"--scenario", NULL, 1, RUN_SCENARIO},
+    {"--dp", NULL, 1, RUN_DP},           {"--out", NULL, 1, RUN_OUT},
+    {"--duration", NULL, 1, RUN_DURATION}, {"--dt", NULL, 1, RUN_DT},
+    {"--warmup", NULL, 1, RUN_WARMUP},   {"--seed", NULL, 1, RUN_SEED},
+    {"--every", NULL, 1, RUN_EVERY},     {"--supervisor", NULL, 1, RUN_SUPERVISOR},
+    {"--quiet", NULL, 0, RUN_QUIET},     {NULL, NULL, 0, 0}};
+
+/* One option's value into o; 0 after a message (a usage error). */
+static int run_option(run_opts *o, int id, const char *opt, const char *v) {
+  switch (id) {
+    case RUN_ENV: o->env = v; return 1;
+    case RUN_SCENARIO: o->scenario = v; return 1;
+    case RUN_DP: o->dp = v; return 1;
+    case RUN_OUT: o->out = v; return ms_cli_out_dir_ok("run", opt, v);
+    case RUN_SUPERVISOR: o->supervisor = v; return 1;
+    case RUN_DURATION: return ms_cli_parse_duration("run", opt, v, 1, &o->duration);
+    case RUN_DT:
+      if (!ms_cli_parse_duration("run", opt, v, 1, &o->dt)) return 0;
+      if (o->dt > 60) return fprintf(stderr, "mobshift run: --dt must be in (0, 60] s\n"), 0;
+      return 1;
+    case RUN_WARMUP:
+      o->warmup_given = 1;
+      return ms_cli_parse_duration("run", opt, v, 0, &o->warmup);
+    case RUN_SEED: return ms_cli_parse_long("run", opt, v, 0, 2147483647L, &o->seed);
+    case RUN_EVERY: return ms_cli_parse_long("run", opt, v, 1, 2147483647L, &o->every);
+    case RUN_QUIET: o->quiet = 1; return 1;
+  }
+  return 0;
+}
+
 int run_parse_args(int argc, char **argv, run_opts *o) {
   memset(o, 0, sizeof *o);
   o->duration = 3 * 3600.0, o->dt = 0.5, o->warmup = 600.0, o->seed = -1, o->every = 1;
-  for (int i = 1; i < argc; i++) {
-    const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-      run_usage(stdout);
-      return 0;
-    } else if (!strcmp(a, "--quiet")) {
-      o->quiet = 1;
-    } else if (!strcmp(a, "--supervisor")) {
-      if (!v) return fprintf(stderr, "mobshift run: %s needs a value\n", a), 2;
-      o->supervisor = v, i++;
-    } else if (!strcmp(a, "--env") || !strcmp(a, "--out") || !strcmp(a, "--scenario") ||
-               !strcmp(a, "--dp")) {
-      if (!v) return fprintf(stderr, "mobshift run: %s needs a value\n", a), 2;
-      const char **dst = a[2] == 'e' ? &o->env : a[2] == 'o' ? &o->out : a[2] == 's' ? &o->scenario
-                                                                                     : &o->dp;
-      *dst = v, i++;
-    } else if (!strcmp(a, "--duration") || !strcmp(a, "--warmup") || !strcmp(a, "--dt")) {
-      double x;
-      if (!ms_cli_parse_duration("run", a, v, a[2] != 'w', &x)) return 2;
-      if (a[2] == 'd' && a[3] == 't' && x > 60)
-        return fprintf(stderr, "mobshift run: --dt must be in (0, 60] s\n"), 2;
-      if (a[2] == 'w') o->warmup = x, o->warmup_given = 1;
-      else if (a[3] == 't') o->dt = x;
-      else o->duration = x;
-      i++;
-    } else if (!strcmp(a, "--seed") || !strcmp(a, "--every")) {
-      long x;
-      if (!ms_cli_parse_long("run", a, v, a[2] == 's' ? 0 : 1, 2147483647L, &x)) return 2;
-      if (a[2] == 's') o->seed = x;
-      else o->every = x;
-      i++;
-    } else if (a[0] == '-' && a[1]) {
-      return fprintf(stderr, "mobshift run: unknown option '%s' (see --help)\n", a), 2;
-    } else if (!o->module) {
-      o->module = a;
-    } else {
-      return fprintf(stderr, "mobshift run: one module file only ('%s')\n", a), 2;
+  ms_cli_args a;
+  ms_cli_args_init(&a, "run", argc, argv, run_opts_table);
+  for (int id; (id = ms_cli_args_next(&a)) != MS_CLI_ARG_END;) {
+    if (id == MS_CLI_ARG_HELP) return run_usage(stdout), 0;
+    if (id == MS_CLI_ARG_ERROR) return 2;
+    if (id == MS_CLI_ARG_POSITIONAL) {
+      if (o->module) return ms_cli_usage_error("run", "one module file only ('%s')", a.value);
+      o->module = a.value;
+    } else if (!run_option(o, id, a.opt, a.value)) {
+      return 2;
     }
   }
   if (!o->module || !o->env) {

@@ -132,6 +132,8 @@ ms_status ms_type_set_var_target(ms_type *t, int var, const ms_type *target);
 ms_status ms_type_set_var_default(ms_type *t, int var, double value);
 /* Unit string for traces, e.g. "m/s" (column "v[m/s]"). */
 ms_status ms_type_set_var_unit(ms_type *t, int var, const char *unit);
+/* The variable's unit string ("" when it has none or var is not a variable). */
+const char *ms_type_var_unit(const ms_type *t, int var);
 int ms_type_find_var(const ms_type *t, const char *name);
 int ms_type_var_count(const ms_type *t);
 const char *ms_type_var_name(const ms_type *t, int var);

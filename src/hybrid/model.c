@@ -278,6 +278,10 @@ const char *ms_type_var_name(const ms_type *t, int var) {
   const hy_var *v = hy_var_of(t, var);
   return v ? v->name : NULL;
 }
+const char *ms_type_var_unit(const ms_type *t, int var) {
+  const hy_var *v = hy_var_of(t, var);
+  return v && v->unit ? v->unit : "";
+}
 ms_var_kind ms_type_var_kind(const ms_type *t, int var) {
   const hy_var *v = hy_var_of(t, var);
   return v ? v->kind : MS_VAR_NUMBER;
