@@ -375,7 +375,7 @@ static ms_status queue(ms_eval *ev, hy_write wr) {
     ms_fail(ev, MS_ERR_STATE, "writes are only allowed in actions and setup");
     return MS_ERR_STATE;
   }
-  if (hy_grow((void **)&w->wq, &w->capwq, w->nwq + 1, sizeof *w->wq))
+  if (w->nwq >= w->capwq && hy_grow((void **)&w->wq, &w->capwq, w->nwq + 1, sizeof *w->wq))
     return hy_fail(w, MS_ERR_NOMEM, "out of memory");
   w->wq[w->nwq++] = wr;
   return MS_OK;

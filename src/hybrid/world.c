@@ -705,6 +705,18 @@ ms_cid ms_world_component_at(const ms_world *w, const ms_type *t, size_t i) {
 
 double ms_world_get(ms_world *w, ms_cid c, int var) {
   if (!w) return 0.0;
+  const hy_comp *q = hy_comp_of(w, c);
+  if (!q) return 0.0;
+  /* A state or output kept as it is (no connection, no algebraic definition in any
+   * mode) is read in place: only the other reads evaluate, and need a fresh memo. */
+  if ((unsigned)var < (unsigned)q->type->nvars) {
+    const uint32_t rd = q->type->rd[var];
+    if (!(rd & HY_RD_SLOW)) {
+      const uint32_t cat = rd >> HY_RD_CAT_SHIFT, s = rd & HY_RD_SLOT_MASK;
+      if (cat == HY_CAT_X) return w->x[q->off[HY_CAT_X] + s];
+      if (cat == HY_CAT_D) return w->d[q->off[HY_CAT_D] + s];
+    }
+  }
   ms_eval ev;
   hy_bump_stamp(w);
   hy_eval_init(&ev, w, HY_PH_OUTSIDE, NULL);
