@@ -46,7 +46,7 @@ foreach(h ${headers})
   string(REGEX REPLACE "static[ \t\n]+inline[^{;]*" "" code "${code}")
   # a function: a name followed by its parameter list, neither inside nor before `(*`
   # (a function-pointer type or member, ms_status (*build)(...), is not a symbol)
-  string(REGEX MATCHALL "[^*a-zA-Z0-9_]ms_[a-z0-9_]+[ \t\n]*\\([ \t\n]*[^* \t\n]" calls "${code}")
+  string(REGEX MATCHALL "[^a-zA-Z0-9_]ms_[a-z0-9_]+[ \t\n]*\\([ \t\n]*[^* \t\n]" calls "${code}")
   foreach(c ${calls})
     string(REGEX MATCH "ms_[a-z0-9_]+" n "${c}")
     list(APPEND names ${n})
