@@ -44,8 +44,9 @@ foreach(h ${headers})
   string(REGEX REPLACE "#[^\n]*" "" code "${code}")
   # static inline helpers are compiled into the caller, not exported.
   string(REGEX REPLACE "static[ \t\n]+inline[^{;]*" "" code "${code}")
-  # a function: a name followed by its parameter list, neither inside nor before `(*`
-  # (a function-pointer type or member, ms_status (*build)(...), is not a symbol)
+  # a function: a name followed by its parameter list, not by `(*` (a return type
+  # before a function-pointer member, ms_status (*build)(...)); a function-pointer
+  # declarator, typedef int (*ms_fn)(...), has `)` after its name and is no symbol
   string(REGEX MATCHALL "[^a-zA-Z0-9_]ms_[a-z0-9_]+[ \t\n]*\\([ \t\n]*[^* \t\n]" calls "${code}")
   foreach(c ${calls})
     string(REGEX MATCH "ms_[a-z0-9_]+" n "${c}")
