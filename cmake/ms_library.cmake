@@ -36,7 +36,9 @@ target_include_directories(mobshift_shared INTERFACE
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>)
 
 add_library(mobshift_static STATIC ${ms_objects})
-target_link_libraries(mobshift_static INTERFACE ${ms_link_deps})
+foreach(dep ${ms_link_deps}) # once installed, plain names instead (ms_install.cmake)
+  target_link_libraries(mobshift_static INTERFACE $<BUILD_INTERFACE:${dep}>)
+endforeach()
 set_target_properties(mobshift_static PROPERTIES
   OUTPUT_NAME mobshift
   ARCHIVE_OUTPUT_DIRECTORY ${ms_lib_dir})
