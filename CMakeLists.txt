@@ -74,6 +74,10 @@ ms_layer(hybrid DEPS ms_base)
 ms_layer(mob    DEPS ms_hybrid)
 ms_layer(shift  DEPS ms_hybrid ms_mob)
 ms_layer(eval   DEPS ms_mob ms_shift PkgConfig::SQLITE)
+# The view's page template, kept readable in share/view/, compiled into the eval layer as
+# the C string ms_view_template (cmake/ms_embed.cmake, docs/view.md).
+include(cmake/ms_embed.cmake)
+ms_embed(ms_eval_objs ${CMAKE_SOURCE_DIR}/share/view/view.html.in ms_view_template)
 
 # What the tests, the benchmarks and the CLI link: the layers' static libraries.
 add_library(mobshift INTERFACE)

@@ -33,6 +33,9 @@ int ms_cmd_report(int argc, char **argv);
 /* mobshift capability MODULE [--dp F] [--failure NAME] [--out DIR]: the DP capability
  * polar, Level 1 (cmd_capability.c, docs/capability.md). */
 int ms_cmd_capability(int argc, char **argv);
+/* mobshift plot RUN_DIR / view RUN_DIR -o F.html: a run seen (cmd_plot.c, cmd_view.c). */
+int ms_cmd_plot(int argc, char **argv);
+int ms_cmd_view(int argc, char **argv);
 
 /* Shared helpers (cli_util.c). */
 #include <stddef.h>
