@@ -3,7 +3,7 @@
 # Script mode, run by the build when the binary changes:
 #   cmake -DMOBSHIFT=bin/mobshift -DVERSION=0.1.0 -DHELP2MAN=/usr/bin/help2man
 #         -DMAN_DIR=man/man1 -DCOMPLETION=completion/mobshift -DWORK_DIR=tmp
-#         -DFILTER=cmake/ms_help2man_filter.awk -P ms_cli_docs.cmake
+#         -DFILTER=cmake/ms_help2man_filter.awk -DSOURCE_DIR=. -P ms_cli_docs.cmake
 # HELP2MAN empty: no man pages (said), the completion still.
 cmake_minimum_required(VERSION 3.18)
 
@@ -111,6 +111,15 @@ function(ms_wrapper name cmd out)
 endfunction()
 
 if(HELP2MAN)
+  # The pages' date is the commit's (help2man reads SOURCE_DATE_EPOCH), not today's:
+  # one commit, the same pages.
+  if(NOT DEFINED ENV{SOURCE_DATE_EPOCH} AND SOURCE_DIR AND EXISTS ${SOURCE_DIR}/.git)
+    execute_process(COMMAND git -C ${SOURCE_DIR} log -1 --format=%ct OUTPUT_VARIABLE epoch
+                    RESULT_VARIABLE rc OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    if(rc EQUAL 0 AND epoch MATCHES "^[0-9]+$")
+      set(ENV{SOURCE_DATE_EPOCH} ${epoch})
+    endif()
+  endif()
   set(see "")
   foreach(n ${names})
     string(APPEND see ".BR mobshift-${n} (1),\n")

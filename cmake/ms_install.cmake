@@ -56,7 +56,7 @@ add_custom_command(
   COMMAND ${CMAKE_COMMAND} -DMOBSHIFT=$<TARGET_FILE:mobshift_cli> -DVERSION=${PROJECT_VERSION}
           -DHELP2MAN=${MS_HELP2MAN} -DMAN_DIR=${ms_man_dir} -DCOMPLETION=${ms_completion}
           -DWORK_DIR=${CMAKE_BINARY_DIR}/man/work
-          -DFILTER=${CMAKE_SOURCE_DIR}/cmake/ms_help2man_filter.awk
+          -DFILTER=${CMAKE_SOURCE_DIR}/cmake/ms_help2man_filter.awk -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
           -P ${CMAKE_SOURCE_DIR}/cmake/ms_cli_docs.cmake
   COMMAND ${CMAKE_COMMAND} -E touch ${CMAKE_BINARY_DIR}/man/stamp
   DEPENDS mobshift_cli ${CMAKE_SOURCE_DIR}/cmake/ms_cli_docs.cmake
