@@ -407,12 +407,14 @@ int ms_cli_parse_long(const char *cmd, const char *opt, const char *s, long lo, 
 int ms_cli_parse_duration(const char *cmd, const char *opt, const char *s, int positive,
                           double *v) {
   double x = NAN;
+  /* a bare number (seconds) follows the strict number rules and says their messages */
+  if (s && is_decimal(s) && !ms_cli_parse_double(cmd, opt, s, &x)) return 0;
   int hex = s && (strchr(s, 'x') || strchr(s, 'X'));
-  if (!s || hex || !ms_duration_parse(s, &x) || !isfinite(x) || x < 0 || (positive && !(x > 0)) ||
-      x > MS_CLI_MAX_TIME) {
+  if (!s || hex || (!is_decimal(s) && !ms_duration_parse(s, &x)) || !isfinite(x) || x < 0 ||
+      (positive && !(x > 0)) || x > MS_CLI_MAX_TIME) {
     fprintf(stderr,
-            "mobshift %s: %s needs a %s duration up to %g s (3h, 10min, 1h30min, 600s, 0.5), got "
-            "'%s'\n",
+            "mobshift %s: %s needs a %s duration up to %g s (3h, 10min, 1h30min, 90s, 50ms, or "
+            "a number of seconds), got '%s'\n",
             cmd, opt, positive ? "positive" : "non-negative", MS_CLI_MAX_TIME, s ? s : "");
     return 0;
   }

@@ -9,6 +9,7 @@
 #include <mobshift/shift.h>
 
 #include "commands.h"
+#include "shift_dump.h"
 
 static void shift_usage(FILE *out) {
   fprintf(out,
@@ -18,12 +19,12 @@ static void shift_usage(FILE *out) {
           "names and checks types (diagnostics to stderr as file:line:col: message), then\n"
           "lowers it to the hybrid kernel and runs it from t = 0: global initialisers and\n"
           "global setup, then discrete phases and RK4 steps.\n\n"
-          "Exit status: 0 clean (or a normal end of the run), 1 errors in the\n"
-          "specification, or a run stopped by Zeno behaviour, an invariant violation or a\n"
-          "run-time error (nil link dereferenced, division by zero, ...; the message names\n"
-          "the component, the transition and the time), 2 bad usage, an unreadable file,\n"
-          "no preprocessor, an external library that cannot be loaded; 128+N stopped by\n"
-          "signal N.\n\n"
+          "Exit status: 0 clean (or a normal end of the run); 1 errors in the\n"
+          "specification, an unreadable file, no preprocessor, an external library that\n"
+          "cannot be loaded, a write error, or a run stopped by Zeno behaviour, an invariant\n"
+          "violation or a run-time error (nil link dereferenced, division by zero, ...; the\n"
+          "message names the component, the transition and the time); 2 bad usage; 128+N\n"
+          "stopped by signal N.\n\n"
           "options:\n"
           "  --check            parse and check only\n"
           "  -I DIR             add DIR to the preprocessor's include path\n"
@@ -36,8 +37,9 @@ static void shift_usage(FILE *out) {
           "                     `function f(number a; array(number) v) -> number;` calls\n"
           "                     the C symbol f as double f(double, const double *, size_t)\n"
           "                     (docs/shift.md)\n"
-          "  --step H           integration step [s] (default 0.05, as SHIFT 1998)\n"
-          "  --until T          run until time T [s]\n"
+          "  --step H           integration step: seconds or 50ms, 1s, ... (default 0.05,\n"
+          "                     as SHIFT 1998)\n"
+          "  --until T          run until time T: seconds or 90s, 10min, 3h, 1h30min\n"
           "  --steps N          run N steps (default 2000 when --until is not given)\n"
           "  --seed S           seed of random() (default 1)\n"
           "  --semantics shift|located\n"
@@ -68,18 +70,23 @@ static void shift_usage(FILE *out) {
           "  --emit-c PATH      write the C that native code is built from to PATH\n"
           "  --trace PATH|-     transition trace, one JSON object per line and component\n"
           "                     transition: t, type, id, from, to, events\n"
-          "  --dump PATH|-      CSV of number variables after every step: one table per\n"
-          "                     type (header t[s],type,id,<vars>), rows interleaved in time\n"
+          "  --dump PATH|-      CSV of number variables at t = 0 and after every step, one\n"
+          "                     table with one header (pandas, Octave): see --dump-format\n"
           "  --dump-vars TYPE.VAR,...\n"
           "                     dump only these variables (default: every number variable\n"
           "                     of every type)\n"
+          "  --dump-format auto|wide|long\n"
+          "                     wide: t[s],type,id,VAR[unit],... one row per component and\n"
+          "                     time (one type only); long (tidy): t[s],type,id,variable,\n"
+          "                     unit,value one row per component, variable and time, any\n"
+          "                     number of types; auto (default): wide for one type, else long\n"
           "  --final            at the end, print time, transition count and every live\n"
           "                     component: Type:id mode=M var=value ... (links Type:id,\n"
           "                     sets {Type:id,...}, nil)\n"
           "  --quiet            no progress lines on stderr (printed every 10 %% of a run\n"
           "                     that has taken more than a second)\n"
           "  --progress         progress lines however short the run\n"
-          "  --help             this text\n\n"
+          "  -h, --help         this text\n\n"
           "--trace, --dump and --emit-c files are written as PATH.part and renamed when\n"
           "complete: a write error (a full disk; standard output included) is an error\n"
           "naming the file, exit 1, and leaves no file; a run stopped by a run-time error\n"
@@ -102,6 +109,7 @@ typedef struct progress {
   int quiet;     /* no lines */
   struct timespec t0;
   ms_cli_out *outs[2]; /* the trace and the dump, checked at every step boundary */
+  shift_dump *dump;    /* --dump: its rows after every step, or NULL */
 } progress;
 
 static double wall_since(const struct timespec *t0) {
@@ -123,11 +131,14 @@ static int boundary_hook(ms_world *w, void *user) {
 static int progress_hook(ms_world *w, void *user) {
   progress *pr = user;
   pr->done++;
+  if (pr->dump && !shift_dump_rows(pr->dump, w)) return -1;
   if (pr->quiet) return 0;
   double f = pr->until > 0 ? ms_world_time(w) / pr->until
                            : (pr->steps > 0 ? (double)pr->done / (double)pr->steps : 1.0);
-  int tenth = (int)(10.0 * f);
-  if (tenth > pr->last && tenth < 10) {
+  /* the last step reaches f = 1 exactly (--until shortens it): the 100 % line closes the
+   * progress (a bound of < 10 here once stopped it at 90 %) */
+  int tenth = f >= 1.0 ? 10 : (int)(10.0 * f);
+  if (tenth > pr->last) {
     double s = wall_since(&pr->t0);
     if (s >= pr->after)
       fprintf(stderr, "shift: %3d%%  t = %.6g s  %ld transitions  %.1f s\n", 10 * tenth,
@@ -158,57 +169,6 @@ static int load_natives(const char *module_path, const char *env_path, double st
       ms_mob_system_create_in(*model, *mod, *env, step, sys, &err) != MS_OK) {
     fprintf(stderr, "mobshift shift: %s\n", *model ? err.message : "out of memory");
     return -1;
-  }
-  return 0;
-}
-
-/* --dump: one CSV trace per type (the variables listed in --dump-vars, else every
- * number variable). */
-static int setup_dump(ms_world *w, const ms_model *m, FILE *out, const char *spec) {
-  ms_status st;
-  int nt = ms_model_type_count(m);
-  for (int i = 0; i < nt; i++) {
-    const ms_type *t = ms_model_type_at((ms_model *)m, i);
-    int vars[256], n = 0;
-    if (spec) {
-      const char *p = spec;
-      while (*p) {
-        const char *e = strchr(p, ',');
-        size_t len = e ? (size_t)(e - p) : strlen(p);
-        char item[256];
-        if (len >= sizeof item) len = sizeof item - 1;
-        memcpy(item, p, len);
-        item[len] = 0;
-        char *dot = strchr(item, '.');
-        if (!dot) {
-          fprintf(stderr, "mobshift shift: --dump-vars wants TYPE.VAR, got '%s'\n", item);
-          return -1;
-        }
-        *dot = 0;
-        if (!strcmp(item, ms_type_name(t))) {
-          int v = ms_type_find_var(t, dot + 1);
-          if (v < 0) {
-            fprintf(stderr, "mobshift shift: type %s has no variable '%s'\n", item, dot + 1);
-            return -1;
-          }
-          if (n < 256) vars[n++] = v;
-        } else if (!ms_model_find_type(m, item)) {
-          fprintf(stderr, "mobshift shift: no type '%s' (--dump-vars)\n", item);
-          return -1;
-        }
-        p = e ? e + 1 : p + len;
-      }
-      if (!n) continue;
-    } else {
-      for (int v = 0; v < ms_type_var_count(t) && n < 256; v++)
-        if (ms_type_var_kind(t, v) == MS_VAR_NUMBER) vars[n++] = v;
-      if (!n) continue;
-    }
-    if ((st = ms_world_trace_csv(w, out, t, vars, n)) != MS_OK) {
-      fprintf(stderr, "mobshift shift: --dump of type %s: %s\n", ms_type_name(t),
-              ms_status_text(st));
-      return -1;
-    }
   }
   return 0;
 }
@@ -271,139 +231,190 @@ static void print_final(FILE *out, ms_world *w, const ms_model *m) {
   }
 }
 
-int ms_cmd_shift(int argc, char **argv) {
-  const char *file = NULL;
-  int check = 0, summary = 0, final = 0, quiet = 0;
-  ms_shift_options opt = ms_shift_options_default();
-  const char **incs = calloc((size_t)argc + 1, sizeof *incs);
-  const char **defs = calloc((size_t)argc + 1, sizeof *defs);
-  const char **libs = calloc((size_t)argc + 1, sizeof *libs);
-  if (!incs || !defs || !libs) {
-    free(incs);
-    free(defs);
-    free(libs);
-    fprintf(stderr, "mobshift shift: out of memory\n");
-    return 2;
+enum {
+  SH_CHECK, SH_SUMMARY, SH_FINAL, SH_QUIET, SH_PROGRESS, SH_NO_CPP, SH_INCLUDE, SH_DEFINE,
+  SH_CPP, SH_MAX_ERRORS, SH_LIB, SH_STEP, SH_UNTIL, SH_STEPS, SH_SEED, SH_SEMANTICS,
+  SH_SWEEP, SH_TRACE, SH_MODULE, SH_ENV, SH_CODE, SH_CC, SH_EMIT_C, SH_DUMP, SH_DUMP_VARS,
+  SH_DUMP_FORMAT
+};
+
+static const ms_cli_opt shift_opts[] = {
+    {"--check", NULL, 0, SH_CHECK},          {"--summary", NULL, 0, SH_SUMMARY},
+    {"--final", NULL, 0, SH_FINAL},          {"--quiet", NULL, 0, SH_QUIET},
+    {"--progress", NULL, 0, SH_PROGRESS},    {"--no-cpp", NULL, 0, SH_NO_CPP},
+    {"-I", NULL, 1, SH_INCLUDE},             {"-D", NULL, 1, SH_DEFINE},
+    {"--cpp", NULL, 1, SH_CPP},              {"--max-errors", NULL, 1, SH_MAX_ERRORS},
+    {"--lib", NULL, 1, SH_LIB},              {"--step", NULL, 1, SH_STEP},
+    {"--until", NULL, 1, SH_UNTIL},          {"--steps", NULL, 1, SH_STEPS},
+    {"--seed", NULL, 1, SH_SEED},            {"--semantics", NULL, 1, SH_SEMANTICS},
+    {"--sweep", NULL, 1, SH_SWEEP},          {"--trace", NULL, 1, SH_TRACE},
+    {"--module", NULL, 1, SH_MODULE},        {"--env", NULL, 1, SH_ENV},
+    {"--code", NULL, 1, SH_CODE},            {"--cc", NULL, 1, SH_CC},
+    {"--emit-c", NULL, 1, SH_EMIT_C},        {"--dump", NULL, 1, SH_DUMP},
+    {"--dump-vars", NULL, 1, SH_DUMP_VARS},  {"--dump-format", NULL, 1, SH_DUMP_FORMAT},
+    {NULL, NULL, 0, 0}};
+
+/* What the command line asks for. */
+typedef struct shift_args {
+  const char *file;
+  int check, summary, final, quiet; /* quiet < 0: --progress */
+  ms_shift_options opt;
+  const char **incs, **defs, **libs; /* argc + 1 entries each */
+  int n_inc, n_def, n_lib;
+  double step, until; /* until < 0: not given */
+  long steps;         /* < 0: not given */
+  unsigned long long seed;
+  ms_semantics sem;
+  ms_sweep sweep;
+  int code;
+  const char *cc, *emit_c, *module_path, *env_path, *trace, *dump, *dump_vars;
+  shift_dump_format dump_format;
+} shift_args;
+
+/* v, one of the n names, into *value (the index); 0 with a message naming opt. */
+static int pick_word(const char *opt, const char *v, const char *const *names, int n,
+                     int *value) {
+  for (int i = 0; i < n; i++)
+    if (!strcmp(v, names[i])) return *value = i, 1;
+  fprintf(stderr, "mobshift shift: %s is %s%s%s%s%s, got '%s'\n", opt, names[0],
+          n > 2 ? ", " : " or ", names[1], n > 2 ? " or " : "", n > 2 ? names[2] : "", v);
+  return 0;
+}
+
+/* Numbers: --max-errors, --steps, --seed; 0 after a message. */
+static int shift_number(shift_args *s, int id, const char *opt, const char *v) {
+  long n;
+  long lo = id == SH_MAX_ERRORS ? 1 : 0;
+  long hi = id == SH_MAX_ERRORS ? 100000 : id == SH_STEPS ? MS_CLI_MAX_STEPS : 2147483647L;
+  if (!ms_cli_parse_long("shift", opt, v, lo, hi, &n)) return 0;
+  if (id == SH_MAX_ERRORS) s->opt.max_errors = (int)n;
+  else if (id == SH_STEPS) s->steps = n;
+  else s->seed = (unsigned long long)n;
+  return 1;
+}
+
+/* Words: --semantics, --sweep, --code, --dump-format; 0 after a message. */
+static int shift_word(shift_args *s, int id, const char *opt, const char *v) {
+  static const char *const sems[] = {"shift", "located"}, *const sweeps[] = {"restart", "continue"},
+                           *const codes[] = {"auto", "native", "bytecode"},
+                           *const formats[] = {"auto", "wide", "long"};
+  static const int code_values[] = {MS_SHIFT_NATIVE_AUTO, MS_SHIFT_NATIVE_ON, MS_SHIFT_NATIVE_OFF};
+  static const shift_dump_format format_values[] = {SHIFT_DUMP_AUTO, SHIFT_DUMP_WIDE,
+                                                    SHIFT_DUMP_LONG};
+  int k;
+  switch (id) {
+    case SH_SEMANTICS:
+      if (!pick_word(opt, v, sems, 2, &k)) return 0;
+      s->sem = k ? MS_SEM_LOCATED : MS_SEM_SHIFT;
+      return 1;
+    case SH_SWEEP:
+      if (!pick_word(opt, v, sweeps, 2, &k)) return 0;
+      s->sweep = k ? MS_SWEEP_CONTINUE : MS_SWEEP_RESTART;
+      return 1;
+    case SH_CODE:
+      if (!pick_word(opt, v, codes, 3, &k)) return 0;
+      s->code = code_values[k];
+      return 1;
+    default:
+      if (!pick_word(opt, v, formats, 3, &k)) return 0;
+      s->dump_format = format_values[k];
+      return 1;
   }
-  int n_inc = 0, n_def = 0, n_lib = 0, rc = 2;
-  double step = 0.05, until = -1.0;
-  long steps = -1;
-  unsigned long long seed = 1;
-  ms_semantics sem = MS_SEM_SHIFT;
-  ms_sweep sweep = MS_SWEEP_RESTART;
-  int code = MS_SHIFT_NATIVE_AUTO;
-  const char *cc = NULL, *emit_c = NULL;
-  const char *module_path = NULL, *env_path = NULL;
+}
+
+/* One option into s; 0 after a message (a usage error). */
+static int shift_option(shift_args *s, int id, const char *opt, const char *v) {
+  switch (id) {
+    case SH_CHECK: s->check = 1; return 1;
+    case SH_SUMMARY: s->summary = 1; return 1;
+    case SH_FINAL: s->final = 1; return 1;
+    case SH_QUIET: s->quiet = 1; return 1;
+    case SH_PROGRESS: s->quiet = -1; return 1;
+    case SH_NO_CPP: s->opt.preprocess = 0; return 1;
+    case SH_INCLUDE: s->incs[s->n_inc++] = v; return 1;
+    case SH_DEFINE: s->defs[s->n_def++] = v; return 1;
+    case SH_CPP: s->opt.cpp = v; return 1;
+    case SH_LIB: s->libs[s->n_lib++] = v; return 1;
+    case SH_TRACE: s->trace = v; return 1;
+    case SH_MODULE: s->module_path = v; return 1;
+    case SH_ENV: s->env_path = v; return 1;
+    case SH_DUMP: s->dump = v; return 1;
+    case SH_DUMP_VARS: s->dump_vars = v; return 1;
+    case SH_CC: s->cc = v; return 1;
+    case SH_EMIT_C:
+      if (!strcmp(v, "-"))
+        return fprintf(stderr, "mobshift shift: --emit-c needs a file (the C compiler reads "
+                               "it), not '-'\n"), 0;
+      s->emit_c = v;
+      return 1;
+    case SH_STEP: return ms_cli_parse_duration("shift", opt, v, 1, &s->step);
+    case SH_UNTIL: return ms_cli_parse_duration("shift", opt, v, 0, &s->until);
+    case SH_MAX_ERRORS:
+    case SH_STEPS:
+    case SH_SEED: return shift_number(s, id, opt, v);
+    default: return shift_word(s, id, opt, v);
+  }
+}
+
+/* The command line into s; -1 to go on, else the exit status (0 after --help). */
+static int shift_parse(int argc, char **argv, shift_args *s) {
+  ms_cli_args a;
+  ms_cli_args_init(&a, "shift", argc, argv, shift_opts);
+  for (int id; (id = ms_cli_args_next(&a)) != MS_CLI_ARG_END;) {
+    if (id == MS_CLI_ARG_HELP) return shift_usage(stdout), 0;
+    if (id == MS_CLI_ARG_ERROR) return 2;
+    if (id == MS_CLI_ARG_POSITIONAL) {
+      if (s->file)
+        return ms_cli_usage_error("shift", "only one file, got '%s' and '%s'", s->file, a.value);
+      s->file = a.value;
+    } else if (!shift_option(s, id, a.opt, a.value)) {
+      return 2;
+    }
+  }
+  if (!s->file) return shift_usage(stderr), 2;
+  return -1;
+}
+
+int ms_cmd_shift(int argc, char **argv) {
+  shift_args s = {.opt = ms_shift_options_default(), .step = 0.05, .until = -1.0, .steps = -1,
+                  .seed = 1, .sem = MS_SEM_SHIFT, .sweep = MS_SWEEP_RESTART,
+                  .code = MS_SHIFT_NATIVE_AUTO, .dump_format = SHIFT_DUMP_AUTO};
+  s.incs = calloc((size_t)argc + 1, sizeof *s.incs);
+  s.defs = calloc((size_t)argc + 1, sizeof *s.defs);
+  s.libs = calloc((size_t)argc + 1, sizeof *s.libs);
+  int rc = 2;
+  if (!s.incs || !s.defs || !s.libs) {
+    fprintf(stderr, "mobshift shift: out of memory\n");
+    rc = 1;
+  } else {
+    rc = shift_parse(argc, argv, &s);
+  }
+  if (rc >= 0) {
+    free(s.incs);
+    free(s.defs);
+    free(s.libs);
+    return rc;
+  }
+  rc = 2;
+  const char *file = s.file;
+  int check = s.check, summary = s.summary, final = s.final, quiet = s.quiet;
+  ms_shift_options opt = s.opt;
+  const char **incs = s.incs, **defs = s.defs, **libs = s.libs;
+  int n_inc = s.n_inc, n_def = s.n_def, n_lib = s.n_lib;
+  double step = s.step, until = s.until;
+  long steps = s.steps;
+  unsigned long long seed = s.seed;
+  ms_semantics sem = s.sem;
+  ms_sweep sweep = s.sweep;
+  int code = s.code;
+  const char *cc = s.cc, *emit_c = s.emit_c;
+  const char *module_path = s.module_path, *env_path = s.env_path;
+  const char *trace = s.trace, *dump = s.dump, *dump_vars = s.dump_vars;
   ms_mob_module *mob_mod = NULL;
   ms_mob_env *mob_env = NULL;
   ms_mob_system *mob_sys = NULL;
   ms_model *natives = NULL;
-  const char *trace = NULL, *dump = NULL, *dump_vars = NULL;
-  for (int i = 1; i < argc; i++) {
-    const char *a = argv[i];
-    if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-      shift_usage(stdout);
-      rc = 0;
-      goto done;
-    } else if (!strcmp(a, "--check")) {
-      check = 1;
-    } else if (!strcmp(a, "--summary")) {
-      summary = 1;
-    } else if (!strcmp(a, "--final")) {
-      final = 1;
-    } else if (!strcmp(a, "--quiet")) {
-      quiet = 1;
-    } else if (!strcmp(a, "--progress")) {
-      quiet = -1;
-    } else if (!strcmp(a, "--no-cpp")) {
-      opt.preprocess = 0;
-    } else if (!strcmp(a, "-I") || !strcmp(a, "-D") || !strcmp(a, "--cpp") ||
-               !strcmp(a, "--max-errors") || !strcmp(a, "--lib") || !strcmp(a, "--step") ||
-               !strcmp(a, "--until") || !strcmp(a, "--steps") || !strcmp(a, "--seed") ||
-               !strcmp(a, "--semantics") || !strcmp(a, "--sweep") || !strcmp(a, "--trace") ||
-               !strcmp(a, "--module") || !strcmp(a, "--env") || !strcmp(a, "--code") ||
-               !strcmp(a, "--cc") || !strcmp(a, "--emit-c") ||
-               !strcmp(a, "--dump") ||
-               !strcmp(a, "--dump-vars")) {
-      if (i + 1 >= argc) {
-        fprintf(stderr, "mobshift shift: %s needs an argument\n", a);
-        goto done;
-      }
-      const char *v = argv[++i];
-      if (!strcmp(a, "-I")) incs[n_inc++] = v;
-      else if (!strcmp(a, "-D")) defs[n_def++] = v;
-      else if (!strcmp(a, "--cpp")) opt.cpp = v;
-      else if (!strcmp(a, "--lib")) libs[n_lib++] = v;
-      else if (!strcmp(a, "--trace")) trace = v;
-      else if (!strcmp(a, "--module")) module_path = v;
-      else if (!strcmp(a, "--env")) env_path = v;
-      else if (!strcmp(a, "--dump")) dump = v;
-      else if (!strcmp(a, "--dump-vars")) dump_vars = v;
-      else if (!strcmp(a, "--cc")) cc = v;
-      else if (!strcmp(a, "--emit-c")) emit_c = v;
-      else if (!strcmp(a, "--code")) {
-        if (!strcmp(v, "auto")) code = MS_SHIFT_NATIVE_AUTO;
-        else if (!strcmp(v, "native")) code = MS_SHIFT_NATIVE_ON;
-        else if (!strcmp(v, "bytecode")) code = MS_SHIFT_NATIVE_OFF;
-        else {
-          fprintf(stderr, "mobshift shift: --code is auto, native or bytecode, got '%s'\n", v);
-          goto done;
-        }
-      }
-      else if (!strcmp(a, "--step")) {
-        if (!ms_cli_parse_double("shift", a, v, &step)) goto done;
-        if (!(step > 0)) {
-          fprintf(stderr, "mobshift shift: --step must be positive\n");
-          goto done;
-        }
-      } else if (!strcmp(a, "--until")) {
-        if (!ms_cli_parse_double("shift", a, v, &until)) goto done;
-        if (!(until >= 0) || until > MS_CLI_MAX_TIME) {
-          fprintf(stderr, "mobshift shift: --until must be in [0, %g] s\n", MS_CLI_MAX_TIME);
-          goto done;
-        }
-      } else if (!strcmp(a, "--sweep")) {
-        if (!strcmp(v, "restart")) sweep = MS_SWEEP_RESTART;
-        else if (!strcmp(v, "continue")) sweep = MS_SWEEP_CONTINUE;
-        else {
-          fprintf(stderr, "mobshift shift: --sweep is restart or continue, got '%s'\n", v);
-          goto done;
-        }
-      } else if (!strcmp(a, "--semantics")) {
-        if (!strcmp(v, "shift")) sem = MS_SEM_SHIFT;
-        else if (!strcmp(v, "located")) sem = MS_SEM_LOCATED;
-        else {
-          fprintf(stderr, "mobshift shift: --semantics is shift or located, got '%s'\n", v);
-          goto done;
-        }
-      } else {
-        long n;
-        int me = !strcmp(a, "--max-errors"), st = !strcmp(a, "--steps");
-        if (!ms_cli_parse_long("shift", a, v, me ? 1 : 0,
-                               me ? 100000 : st ? MS_CLI_MAX_STEPS : 2147483647L, &n))
-          goto done;
-        if (!strcmp(a, "--max-errors")) opt.max_errors = (int)n;
-        else if (st) steps = n;
-        else seed = (unsigned long long)n;
-      }
-    } else if (!strncmp(a, "-I", 2) && a[2]) {
-      incs[n_inc++] = a + 2;
-    } else if (!strncmp(a, "-D", 2) && a[2]) {
-      defs[n_def++] = a + 2;
-    } else if (a[0] == '-' && a[1]) {
-      fprintf(stderr, "mobshift shift: unknown option '%s' (see mobshift shift --help)\n", a);
-      goto done;
-    } else if (!file) {
-      file = a;
-    } else {
-      fprintf(stderr, "mobshift shift: only one file, got '%s' and '%s'\n", file, a);
-      goto done;
-    }
-  }
-  if (!file) {
-    shift_usage(stderr);
-    goto done;
-  }
+  shift_dump *dumper = NULL;
   if (until >= 0 && steps >= 0) {
     fprintf(stderr, "mobshift shift: give --until or --steps, not both\n");
     goto done;
@@ -424,7 +435,10 @@ int ms_cmd_shift(int argc, char **argv) {
    * (children in their own process groups) die with this process, their files in a
    * private TMPDIR removed */
   ms_cli_signals_immediate(1);
-  if (!ms_cli_tmpdir_make("shift")) goto done;
+  if (!ms_cli_tmpdir_make("shift")) {
+    rc = 1;
+    goto done;
+  }
   opt.include_dirs = incs;
   opt.n_include_dirs = n_inc;
   opt.defines = defs;
@@ -454,7 +468,7 @@ int ms_cmd_shift(int argc, char **argv) {
   } else if (st != MS_OK) {
     if (ms_shift_program_diag_count(p) == 0) fprintf(stderr, "mobshift shift: %s\n", err.message);
     ms_shift_program_free(p);
-    rc = 2;
+    rc = 1; /* an unreadable file, no preprocessor: bad input, as for every command */
     goto done;
   }
   if (summary)
@@ -488,7 +502,7 @@ int ms_cmd_shift(int argc, char **argv) {
     fprintf(stderr, "%s%s\n", st == MS_ERR_IO ? "mobshift shift: " : "", err.message);
     ms_cli_out_discard(&ec);
     ms_shift_program_free(p);
-    rc = st == MS_ERR_IO ? 2 : 1;
+    rc = 1;
     goto done;
   }
   if (ec.f) {
@@ -521,7 +535,7 @@ int ms_cmd_shift(int argc, char **argv) {
   ms_cli_signals_immediate(0); /* from here on a signal stops at a step boundary */
   if ((trace && !ms_cli_out_open(&tf, "shift", trace)) ||
       (dump && !ms_cli_out_open(&df, "shift", dump))) {
-    rc = 2;
+    rc = 1;
     goto run_done;
   }
   /* the world runs its global setup at creation: traces start with the first step */
@@ -531,15 +545,18 @@ int ms_cmd_shift(int argc, char **argv) {
     goto run_done;
   }
   if (tf.f) ms_world_trace_transitions(w, tf.f);
-  progress pr = {until, steps >= 0 ? steps : 2000, 0, 0, quiet < 0 ? 0.0 : 1.0, quiet > 0,
-                 {0, 0}, {tf.f ? &tf : NULL, df.f ? &df : NULL}};
-  clock_gettime(CLOCK_MONOTONIC, &pr.t0);
-  ms_hooks hk = {boundary_hook, progress_hook, NULL, NULL, &pr};
-  ms_world_set_hooks(w, &hk);
-  if (df.f && setup_dump(w, ms_shift_model_kernel(sm), df.f, dump_vars)) {
+  /* the dump starts at t = 0, after the global setup */
+  if (df.f && !(dumper = shift_dump_open(ms_shift_model_kernel(sm), df.f, dump_vars,
+                                         s.dump_format))) {
     rc = 2;
     goto run_done;
   }
+  if (dumper && !shift_dump_rows(dumper, w)) goto run_done;
+  progress pr = {until, steps >= 0 ? steps : 2000, 0, 0, quiet < 0 ? 0.0 : 1.0, quiet > 0,
+                 {0, 0}, {tf.f ? &tf : NULL, df.f ? &df : NULL}, dumper};
+  clock_gettime(CLOCK_MONOTONIC, &pr.t0);
+  ms_hooks hk = {boundary_hook, progress_hook, NULL, NULL, &pr};
+  ms_world_set_hooks(w, &hk);
   st = until >= 0 ? ms_world_run_until(w, until) : ms_world_run_steps(w, steps >= 0 ? steps : 2000);
   int write_failed = !ms_cli_out_ok(&tf, "shift") || !ms_cli_out_ok(&df, "shift");
   if (write_failed) {
@@ -564,6 +581,7 @@ run_done:
   ms_world_free(w);
   ms_cli_out_discard(&tf);
   ms_cli_out_discard(&df);
+  shift_dump_free(dumper);
   ms_shift_model_free(sm);
   ms_shift_program_free(p);
 done:

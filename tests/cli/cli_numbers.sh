@@ -55,9 +55,11 @@ for cmd in simulate run; do
   refused $cmd --seed 99999999999999999999 "--seed needs a whole number in [0, 2147483647]"
   refused $cmd --every 0 "--every needs a whole number in [1, 2147483647]"
 done
-for bad in -1 0 nan NaN inf .inf -inf 0x10 1e400 10x "10 s x" ""; do
+for bad in -1 0 nan NaN inf .inf -inf 0x10 10x "10 s x" ""; do
   refused simulate --duration "$bad" "needs a positive duration"
 done
+# a bare number of seconds follows the strict number rules and says them
+refused simulate --duration 1e400 "--duration: '1e400' is out of the range of a double"
 refused run --duration nan "needs a positive duration"
 refused run --duration 0x10 "needs a positive duration"
 for bad in -0.5 0 nan inf 0x1p-1 0.5x 1e-400 1e400 " 0.5" ""; do
@@ -77,13 +79,13 @@ refused run --warmup 1e30 "--warmup needs a non-negative duration up to 1e+10 s"
 refused shift --steps 99999999999999999999 "--steps needs a whole number in [0, 1000000000]"
 refused shift --steps 1000000001 "--steps needs a whole number in [0, 1000000000]"
 refused shift --steps -1 "--steps needs a whole number"
-refused shift --until 1e30 "--until must be in [0, 1e+10] s"
-refused shift --until nan "--until needs a decimal number, got 'nan'"
-refused shift --until inf "--until needs a decimal number, got 'inf'"
+refused shift --until 1e30 "--until needs a non-negative duration up to 1e+10 s"
+refused shift --until nan "--until needs a non-negative duration up to 1e+10 s (3h, 10min, 1h30min, 90s, 50ms, or a number of seconds), got 'nan'"
+refused shift --until inf "got 'inf'"
 refused shift --until 1e400 "--until: '1e400' is out of the range of a double"
-refused shift --until 10s "--until needs a decimal number, got '10s'"
-refused shift --step 0x1p-4 "--step needs a decimal number, got '0x1p-4'"
-refused shift --step -0.1 "--step must be positive"
+refused shift --until 10x "--until needs a non-negative duration"
+refused shift --step 0x1p-4 "--step needs a positive duration"
+refused shift --step -0.1 "--step needs a positive duration"
 refused shift --step 1e-320 "--step: '1e-320' is out of the range of a double"
 refused shift --seed 99999999999999999999 "--seed needs a whole number"
 refused shift --max-errors 99999999999999999999 "--max-errors needs a whole number in [1, 100000]"
@@ -93,14 +95,16 @@ out=$("$bin" shift "$dir/osc.hs" --code bytecode --step 1e-300 --until 10 2>&1)
 echo "$out" | grep -qF "is 1e+301 steps, more than the 1000000000 a run may take" || die "shift 1e-300: $out"
 out=$("$bin" shift "$dir/osc.hs" --code bytecode --step 1e300 --steps 10 2>&1)
 [ $? -eq 2 ] || die "shift --step 1e300 --steps 10: not exit 2"
-echo "$out" | grep -qF "10 steps of 1e+300 s end past 1e+10 s" || die "shift 1e300: $out"
+# a step is a duration, at most 1e10 s as every duration (docs/cli.md)
+echo "$out" | grep -qF -- "--step needs a positive duration up to 1e+10 s" || die "shift 1e300: $out"
 
 # correct results: shift --until between steps ends exactly there (the kernel shortens
-# the last step): --step 0.1 --until 1.03 ends at t = 1.03 after 11 steps
+# the last step): --step 0.1 --until 1.03 ends at t = 1.03 after 11 steps (the dump
+# starts with the row at t = 0: 12 rows)
 "$bin" shift "$dir/osc.hs" --code bytecode --step 0.1 --until 1.03 --dump "$dir/d.csv" --quiet ||
   die "shift --until 1.03"
 [ "$(tail -1 "$dir/d.csv" | cut -d, -f1)" = "1.03" ] || die "shift --until 1.03 ends at $(tail -1 "$dir/d.csv")"
-[ "$(($(wc -l < "$dir/d.csv") - 1))" -eq 11 ] || die "shift --until 1.03: not 11 rows"
+[ "$(($(wc -l < "$dir/d.csv") - 1))" -eq 12 ] || die "shift --until 1.03: not 12 rows (t = 0 and 11 steps)"
 # x = cos t (RK4 at 0.1 s, error ~1e-6): x(1.03) = cos(1.03) = 0.51482...
 x=$(tail -1 "$dir/d.csv" | cut -d, -f4)
 python3 -c "import math, sys; sys.exit(abs(float(sys.argv[1]) - math.cos(1.03)) > 1e-5)" "$x" ||

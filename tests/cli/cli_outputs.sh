@@ -90,8 +90,8 @@ expect 1 "output path too long" "$bin" run "$mod" --env "$env" --duration 10 --w
 [ -e "$dir/long" ] && die "an over-long --out made $(find "$dir/long" | head -1)"
 huge=$long$long
 expect 1 "too long" "$bin" simulate "$mod" --env "$env" --duration 10 --quiet --out "$huge"
-expect 2 "too long an output path" "$bin" shift "$dir/osc.hs" --until 1 --trace "$huge/t.jsonl"
-expect 2 "too long an output path" "$bin" shift "$dir/osc.hs" --until 1 --dump "$huge/d.csv"
+expect 1 "too long an output path" "$bin" shift "$dir/osc.hs" --until 1 --trace "$huge/t.jsonl"
+expect 1 "too long an output path" "$bin" shift "$dir/osc.hs" --until 1 --dump "$huge/d.csv"
 [ -e "$dir/long" ] && die "an over-long path made $(find "$dir/long" | head -1)"
 
 # --- a previous run's files are not left beside a failed run ------------------------

@@ -48,7 +48,7 @@ grep -q "params.hsi:4:23: undeclared identifier 'speeed'" "$work/inc.err" || { c
 # usage errors
 "$bin" shift 2> /dev/null; [ $? -eq 2 ] || fail "no file: exit 2"
 "$bin" shift x.hs --bogus 2> /dev/null; [ $? -eq 2 ] || fail "bad option: exit 2"
-"$bin" shift "$work/nonexistent.hs" --check 2> "$work/none.err"; [ $? -eq 2 ] || fail "missing file: exit 2"
+"$bin" shift "$work/nonexistent.hs" --check 2> "$work/none.err"; [ $? -eq 1 ] || fail "missing file: exit 1 (bad input)"
 grep -q "cannot open file" "$work/none.err" || fail "missing file message"
 "$bin" shift "$work/def.hs" -D N=3 --steps 1 2> /dev/null || fail "without --check the program runs"
 echo ok

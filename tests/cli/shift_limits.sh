@@ -25,13 +25,13 @@ for f in "$work/fifo.hs" /dev/zero "$work"; do
   for o in "" --no-cpp; do
     timeout 20 "$bin" shift "$f" --check $o 2> "$work/nr.err"
     rc=$?
-    [ $rc -eq 2 ] || fail "$f $o: exit $rc, expected 2"
+    [ $rc -eq 1 ] || fail "$f $o: exit $rc, expected 1 (bad input)"
     grep -q "not a regular file" "$work/nr.err" || fail "$f $o: $(cat "$work/nr.err")"
   done
 done
 printf 'global number x := 1;\n#include "fifo.hs"\n' > "$work/inc.hs"
 timeout 20 "$bin" shift "$work/inc.hs" --check 2> "$work/inc.err"
-[ $? -eq 2 ] || fail "include of a FIFO: exit status"
+[ $? -eq 1 ] || fail "include of a FIFO: exit status"
 grep -q "inc.hs:2:10: #include 'fifo.hs' (.*): not a regular file (a FIFO); refused" "$work/inc.err" ||
   fail "include of a FIFO: $(cat "$work/inc.err")"
 
@@ -47,7 +47,7 @@ printf 'global number x := 1;\n' > "$work/ok.hs"
 t0=$(now)
 MS_SHIFT_CHILD_TIMEOUT=0.5 timeout 20 "$bin" shift "$work/ok.hs" --check --cpp "$work/hang.sh" 2> "$work/cpp.err"
 rc=$?
-[ $rc -eq 2 ] || fail "hanging cpp: exit $rc: $(cat "$work/cpp.err")"
+[ $rc -eq 1 ] || fail "hanging cpp: exit $rc: $(cat "$work/cpp.err")"
 grep -q "the preprocessor did not finish in time" "$work/cpp.err" || fail "cpp message: $(cat "$work/cpp.err")"
 dt=$(took "$t0"); under "$dt" 5 || fail "hanging cpp took $dt s"
 sleep 0.2

@@ -66,9 +66,9 @@ cmp -s "$work/convoy.native.out" "$work/convoy.bytecode.out" || fail "convoy fin
   fail "--emit-c"
 grep -q '^int shn_0(' "$work/convoy.c" || fail "--emit-c: no shn_0 in $(head -5 "$work/convoy.c")"
 grep -q '^int shk_[0-9]*_0(ms_eval \*ev, const double \*x' "$work/convoy.c" || fail "--emit-c: no flow entry"
-# no compiler: native fails with the reason (exit 2), auto runs the bytecode with a note
+# no compiler: native fails with the reason (exit 1), auto runs the bytecode with a note
 "$bin" shift "$prog/ball.hs" --steps 3 --code native --cc /nonexistent/cc 2> "$work/nocc.err"
-[ $? -eq 2 ] || fail "--code native without a compiler: exit status"
+[ $? -eq 1 ] || fail "--code native without a compiler: exit status"
 grep -q "native code: '/nonexistent/cc' could not be run" "$work/nocc.err" || fail "no compiler message: $(cat "$work/nocc.err")"
 "$bin" shift "$prog/ball.hs" --steps 3 --cc /nonexistent/cc 2> "$work/auto.err" > /dev/null ||
   fail "--code auto without a compiler"
@@ -78,7 +78,9 @@ grep -q "note: running the bytecode" "$work/auto.err" || fail "auto note: $(cat 
 
 # progress: every 10 % with --progress, none with --quiet
 "$bin" shift "$prog/ball.hs" --steps 100 --progress 2> "$work/prog.err" > /dev/null || fail "--progress"
-[ "$(grep -c '^shift: *[0-9]*0%  t = ' "$work/prog.err")" -eq 9 ] || fail "progress lines: $(cat "$work/prog.err")"
+# ten lines, the last one 100 % (the run's end closes the progress, it once stopped at 90 %)
+[ "$(grep -c '^shift: *[0-9]*0%  t = ' "$work/prog.err")" -eq 10 ] || fail "progress lines: $(cat "$work/prog.err")"
+tail -1 "$work/prog.err" | grep -q '^shift: 100%  t = 5 s' || fail "progress end: $(tail -1 "$work/prog.err")"
 "$bin" shift "$prog/ball.hs" --steps 100 --progress --quiet 2> "$work/quiet.err" > /dev/null || fail "--quiet"
 [ ! -s "$work/quiet.err" ] || fail "--quiet printed: $(cat "$work/quiet.err")"
 
