@@ -4,14 +4,47 @@
 #include <string.h>
 
 #include "commands.h"
+#include "data_dir.h"
+#include "ms_build_info.h"
 
-static int cmd_version(int argc, char **argv) {
-  (void)argc;
-  (void)argv;
-  printf("mobshift 0.1.0\n");
-  return 0;
+/* mobshift version / --version: the version, then the build (commit, type, compiler,
+ * options: no date, so a rebuild of one commit gives the same bits) and the shipped
+ * data the binary finds (data_dir.h). The first line is what help2man reads. */
+static void print_version(void) {
+  const char *data = ms_cli_data_dir();
+  printf(
+      "mobshift %s\n"
+      "commit:   %s\n"
+      "build:    %s, %s, %s\n"
+      "data:     %s\n",
+      MS_VERSION, MS_BUILD_COMMIT, MS_BUILD_TYPE, MS_BUILD_COMPILER, MS_BUILD_OPTIONS,
+      data ? data : "(none found: set MOBSHIFT_DATA_DIR)");
 }
 
+static int cmd_version(int argc, char **argv) {
+  if (argc == 2 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))) {
+    printf(
+        "usage: mobshift version\n"
+        "       mobshift --version\n\n"
+        "Prints the version, the commit it is built from (git describe), the build type,\n"
+        "the compiler and options, and the folder of the shipped data (models/) this\n"
+        "binary finds: $MOBSHIFT_DATA_DIR, else ../share/mobshift beside the binary (an\n"
+        "installed tree, wherever it is moved), else the source tree it was built from.\n"
+        "Input files (.yaml, .hs) not found as given are looked for there "
+        "(docs/install.md).\n\n"
+        "  -h, --help  this help\n\n"
+        "exit status: 0 ok, 1 standard output could not be written, 2 usage error\n");
+    return 0;
+  }
+  if (argc > 1) {
+    fprintf(stderr,
+            "mobshift version: unexpected argument '%s' (see mobshift version --help)\n",
+            argv[1]);
+    return 2;
+  }
+  print_version();
+  return 0;
+}
 
 static const ms_cli_command commands[] = {
     {"version", "print the version", cmd_version},
@@ -62,9 +95,11 @@ int main(int argc, char **argv) {
     return finish("--help", 0);
   }
   if (!strcmp(argv[1], "--version")) {
-    printf("mobshift 0.1.0\n");
+    print_version();
     return finish("--version", 0);
   }
+  /* input files not in the current directory are looked for in the shipped data */
+  ms_cli_find_inputs(argc - 1, argv + 1);
   for (int i = 0; i < n_commands; i++)
     if (!strcmp(argv[1], commands[i].name))
       return finish(commands[i].name, commands[i].run(argc - 1, argv + 1));
