@@ -38,10 +38,12 @@ static void hydro_usage(FILE *out) {
           "  --rho R         water density [kg/m^3] used to dimensionalise; default 1025\n"
           "  --g G           gravity [m/s^2]; default 9.81\n"
           "  --ulen L        WAMIT length scale ULEN [m]; default: from the .gdf, else 1\n"
-          "  --period T      also print added mass and damping interpolated at period T\n"
-          "                  [s] (after scaling); repeatable (up to %d)\n"
+          "  --period T      also print added mass and damping interpolated at period T:\n"
+          "                  seconds or 12s, 500ms (after scaling); repeatable (up to %d)\n"
           "  --json          print one JSON object instead of text: rho, g, ulen, scale,\n"
-          "                  periods_s (ascending), omega_rad_s, headings_deg,\n"
+          "                  periods_s (ascending), omega_rad_s (the same order: element i\n"
+          "                  is the frequency of period i), frequencies (the pairs, as\n"
+          "                  {\"period_s\": T, \"omega_rad_s\": w}), headings_deg,\n"
           "                  added_mass_zero_frequency, added_mass_infinite_frequency,\n"
           "                  restoring, mass (6x6 arrays, or null), at_periods\n"
           "  -h, --help      this help\n"
@@ -51,6 +53,7 @@ static void hydro_usage(FILE *out) {
           "text and the JSON hold finite numbers only and the JSON always parses.\n"
           "exit status: 0 ok; 1 the data could not be read, a figure would not be finite,\n"
           "or standard output could not be written; 2 usage error.\n"
+          "Every option also as --opt=value.\n"
           "example: mobshift hydro info models/hydro/semisub/semisub --scale 2.6087\n",
           HYDRO_CLI_MAX_PERIODS);
 }
@@ -191,11 +194,18 @@ static void print_json(const ms_hydro *h, const char *path, const double *period
   print_json_string(path);
   printf(",\n  \"rho\": %.10g,\n  \"g\": %.10g,\n  \"ulen\": %.10g,\n  \"scale\": %.10g,\n",
          h->rho, h->g, h->ulen, h->scale);
+  /* ascending periods; omega_rad_s[i] is the frequency of periods_s[i], and frequencies
+   * holds each pair as one object (a table for pandas.DataFrame) */
   printf("  \"periods_s\": [");
   for (int i = h->n_freq - 1; i >= 0; i--)
     printf("%s%.10g", i < h->n_freq - 1 ? ", " : "", 2 * HYDRO_CLI_PI / h->omega[i]);
   printf("],\n  \"omega_rad_s\": [");
-  for (int i = 0; i < h->n_freq; i++) printf("%s%.10g", i ? ", " : "", h->omega[i]);
+  for (int i = h->n_freq - 1; i >= 0; i--)
+    printf("%s%.10g", i < h->n_freq - 1 ? ", " : "", h->omega[i]);
+  printf("],\n  \"frequencies\": [");
+  for (int i = h->n_freq - 1; i >= 0; i--)
+    printf("%s{\"period_s\": %.10g, \"omega_rad_s\": %.10g}", i < h->n_freq - 1 ? ", " : "",
+           2 * HYDRO_CLI_PI / h->omega[i], h->omega[i]);
   printf("],\n  \"headings_deg\": [");
   for (int i = 0; i < h->n_head; i++)
     printf("%s%.10g", i ? ", " : "", h->heading[i] * 180.0 / HYDRO_CLI_PI);
@@ -270,6 +280,61 @@ static void print_text(const ms_hydro *h, const char *path, const double *period
   printf("\n");
 }
 
+enum { HY_JSON, HY_SCALE, HY_RHO, HY_G, HY_ULEN, HY_PERIOD };
+
+static const ms_cli_opt hydro_opts[] = {
+    {"--json", NULL, 0, HY_JSON}, {"--scale", NULL, 1, HY_SCALE}, {"--rho", NULL, 1, HY_RHO},
+    {"--g", NULL, 1, HY_G},       {"--ulen", NULL, 1, HY_ULEN},   {"--period", NULL, 1, HY_PERIOD},
+    {NULL, NULL, 0, 0}};
+
+typedef struct hydro_args {
+  const char *path;
+  double scale, rho, g, ulen;
+  double periods[HYDRO_CLI_MAX_PERIODS];
+  int n_periods, json;
+} hydro_args;
+
+/* One option into h; 0 after a message (a usage error). */
+static int hydro_option(hydro_args *h, int id, const char *opt, const char *v) {
+  switch (id) {
+    case HY_JSON: h->json = 1; return 1;
+    case HY_SCALE: return parse_pos(opt, v, &h->scale);
+    case HY_RHO: return parse_pos(opt, v, &h->rho);
+    case HY_G: return parse_pos(opt, v, &h->g);
+    case HY_ULEN: return parse_pos(opt, v, &h->ulen);
+    default:
+      if (h->n_periods == HYDRO_CLI_MAX_PERIODS) {
+        fprintf(stderr, "mobshift hydro: at most %d --period options\n", HYDRO_CLI_MAX_PERIODS);
+        return 0;
+      }
+      /* a period is a time: 10, 10s, 500ms; a bare number keeps the strict rules */
+      return ms_cli_parse_duration("hydro", opt, v, 1, &h->periods[h->n_periods++]);
+  }
+}
+
+/* hydro info's arguments (argv[0] is "info"); -1 to go on, else the exit status. */
+static int hydro_parse(int argc, char **argv, hydro_args *h) {
+  ms_cli_args a;
+  ms_cli_args_init(&a, "hydro", argc, argv, hydro_opts);
+  for (int id; (id = ms_cli_args_next(&a)) != MS_CLI_ARG_END;) {
+    if (id == MS_CLI_ARG_HELP) return hydro_usage(stdout), 0;
+    if (id == MS_CLI_ARG_ERROR) return 2;
+    if (id == MS_CLI_ARG_POSITIONAL) {
+      if (h->path)
+        return ms_cli_usage_error("hydro", "more than one path given ('%s', '%s')", h->path,
+                                  a.value);
+      h->path = a.value;
+    } else if (!hydro_option(h, id, a.opt, a.value)) {
+      return 2;
+    }
+  }
+  if (!h->path) {
+    fprintf(stderr, "mobshift hydro info: missing FILE_OR_DIR\n");
+    return hydro_usage(stderr), 2;
+  }
+  return -1;
+}
+
 int ms_cmd_hydro(int argc, char **argv) {
   if (argc >= 2 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))) {
     hydro_usage(stdout);
@@ -280,53 +345,13 @@ int ms_cmd_hydro(int argc, char **argv) {
     hydro_usage(stderr);
     return 2;
   }
-  const char *path = NULL;
-  double scale = 1.0, rho = 1025.0, g = 9.81, ulen = 0.0;
-  double periods[HYDRO_CLI_MAX_PERIODS];
-  int n_periods = 0, json = 0;
-  for (int i = 2; i < argc; i++) {
-    const char *a = argv[i];
-    const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-    if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-      hydro_usage(stdout);
-      return 0;
-    } else if (!strcmp(a, "--json")) {
-      json = 1;
-    } else if (!strcmp(a, "--scale")) {
-      if (!parse_pos(a, v, &scale)) return 2;
-      i++;
-    } else if (!strcmp(a, "--rho")) {
-      if (!parse_pos(a, v, &rho)) return 2;
-      i++;
-    } else if (!strcmp(a, "--g")) {
-      if (!parse_pos(a, v, &g)) return 2;
-      i++;
-    } else if (!strcmp(a, "--ulen")) {
-      if (!parse_pos(a, v, &ulen)) return 2;
-      i++;
-    } else if (!strcmp(a, "--period")) {
-      if (n_periods == HYDRO_CLI_MAX_PERIODS) {
-        fprintf(stderr, "mobshift hydro: at most %d --period options\n", HYDRO_CLI_MAX_PERIODS);
-        return 2;
-      }
-      if (!parse_pos(a, v, &periods[n_periods])) return 2;
-      n_periods++;
-      i++;
-    } else if (a[0] == '-' && a[1] != '\0') {
-      fprintf(stderr, "mobshift hydro: unknown option '%s' (see mobshift hydro --help)\n", a);
-      return 2;
-    } else if (!path) {
-      path = a;
-    } else {
-      fprintf(stderr, "mobshift hydro: more than one path given ('%s', '%s')\n", path, a);
-      return 2;
-    }
-  }
-  if (!path) {
-    fprintf(stderr, "mobshift hydro info: missing FILE_OR_DIR\n");
-    hydro_usage(stderr);
-    return 2;
-  }
+  hydro_args ha = {.scale = 1.0, .rho = 1025.0, .g = 9.81, .ulen = 0.0};
+  int rc = hydro_parse(argc - 1, argv + 1, &ha);
+  if (rc >= 0) return rc;
+  const char *path = ha.path;
+  double scale = ha.scale, rho = ha.rho, g = ha.g, ulen = ha.ulen;
+  const double *periods = ha.periods;
+  int n_periods = ha.n_periods, json = ha.json;
   ms_hydro h;
   ms_error err;
   ms_error_clear(&err);
