@@ -14,35 +14,44 @@
 
 static const char usage_text[] =
     "usage: mobshift capability MODULE.yaml [--dp DP.yaml] [--failure NAME] [--out DIR]\n"
-    "                           [--gnuplot PROG]\n";
+    "                           [--gnuplot PROG] [--quiet]\n";
 
 static const char *const cap_outputs[] = {"capability.csv", "capability.svg"};
 
 typedef struct cap_opts {
   const char *module, *dp, *failure, *out, *gnuplot;
+  int quiet;
 } cap_opts;
+
+enum { CAP_DP, CAP_FAILURE, CAP_OUT, CAP_GNUPLOT, CAP_QUIET };
+
+static const ms_cli_opt cap_opts_table[] = {
+    {"--dp", NULL, 1, CAP_DP},           {"--failure", NULL, 1, CAP_FAILURE},
+    {"--out", NULL, 1, CAP_OUT},         {"--gnuplot", NULL, 1, CAP_GNUPLOT},
+    {"--quiet", NULL, 0, CAP_QUIET},     {NULL, NULL, 0, 0}};
 
 /* 0 ok, 2 usage, -1 help. */
 static int parse_args(int argc, char **argv, cap_opts *o) {
-  for (int i = 1; i < argc; i++) {
-    const char *a = argv[i];
-    int has = i + 1 < argc;
-    if (!strcmp(a, "--help") || !strcmp(a, "-h")) return -1;
-    if (!strcmp(a, "--dp") && has)
-      o->dp = argv[++i];
-    else if (!strcmp(a, "--failure") && has)
-      o->failure = argv[++i];
-    else if (!strcmp(a, "--out") && has)
-      o->out = argv[++i];
-    else if (!strcmp(a, "--gnuplot") && has)
-      o->gnuplot = argv[++i];
-    else if (a[0] == '-' && a[1])
-      return fprintf(stderr, "mobshift capability: unknown option or missing value '%s'\n", a),
-             2;
-    else if (!o->module)
-      o->module = a;
-    else
-      return fprintf(stderr, "mobshift capability: one module file only ('%s')\n", a), 2;
+  ms_cli_args a;
+  ms_cli_args_init(&a, "capability", argc, argv, cap_opts_table);
+  for (int id; (id = ms_cli_args_next(&a)) != MS_CLI_ARG_END;) {
+    switch (id) {
+      case MS_CLI_ARG_HELP: return -1;
+      case MS_CLI_ARG_ERROR: return 2;
+      case MS_CLI_ARG_POSITIONAL:
+        if (o->module)
+          return ms_cli_usage_error("capability", "one module file only ('%s')", a.value);
+        o->module = a.value;
+        break;
+      case CAP_DP: o->dp = a.value; break;
+      case CAP_FAILURE: o->failure = a.value; break;
+      case CAP_OUT:
+        if (!ms_cli_out_dir_ok("capability", a.opt, a.value)) return 2;
+        o->out = a.value;
+        break;
+      case CAP_GNUPLOT: o->gnuplot = a.value; break;
+      case CAP_QUIET: o->quiet = 1; break;
+    }
   }
   if (!o->module) return fprintf(stderr, "%s", usage_text), 2;
   return 0;
@@ -57,12 +66,17 @@ static void print_help(void) {
       "holds by static force balance: the mean wind, wave drift and current load\n"
       "allocated by the DP file's allocator (thrust limits, forbidden sectors, bus\n"
       "power) with no slack (1e-6 of the largest thrust). Time-domain capability\n"
-      "(Level 3) is not done here.\n\n"
+      "(Level 3) is not done here. The table goes to standard output; a closing line\n"
+      "on stderr says when the polar is done.\n\n"
+      "options:\n"
       "  --dp FILE       the DP system (default: the module's `dp` key)\n"
       "  --failure NAME  bus:NAME (a bus and its thrusters out) or thr:NAME\n"
       "  --out DIR       also DIR/capability.csv and DIR/capability.svg (polar plot)\n"
-      "  --gnuplot PROG  gnuplot for the plot (default gnuplot; missing: no plot)\n\n"
-      "exit status: 0 ok, 1 a bad file or a write error, 2 a usage error\n",
+      "  --gnuplot PROG  gnuplot for the plot (default gnuplot; missing: no plot)\n"
+      "  --quiet         no closing line on stderr\n"
+      "  -h, --help      this help\n\n"
+      "Every option also as --opt=value.\n"
+      "exit status: 0 ok; 1 a bad file or a write error; 2 a usage error.\n",
       usage_text);
 }
 
@@ -160,6 +174,7 @@ int ms_cmd_capability(int argc, char **argv) {
   if (o.failure && ms_cap_failure_parse(o.failure, &def, &err) != MS_OK)
     return fprintf(stderr, "mobshift %s\n", err.message), 2;
   ms_cli_signals_install("capability", NULL);
+  double cpu0 = ms_cli_cpu_now();
   if (o.out && !ms_cli_remove_stale("capability", o.out, cap_outputs, 2)) return 1;
   ms_mob_module_def md = ms_mob_module_def_default();
   ms_diags diags;
@@ -201,6 +216,9 @@ int ms_cmd_capability(int argc, char **argv) {
   printf("# DP capability (Level 1, static; DNV-ST-0111 table): %s\n", title);
   if (!write_table(stdout, res) || !ms_cli_stdout_close("capability")) goto done;
   if (o.out && !write_outputs(&o, res, title)) goto done;
+  if (!o.quiet)
+    fprintf(stderr, "capability: 100%%  %d directions done in %.2f s CPU\n", res->n,
+            ms_cli_cpu_now() - cpu0);
   rc = 0;
 done:
   ms_diags_free(&diags);
