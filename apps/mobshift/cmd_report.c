@@ -22,7 +22,7 @@
 
 static const char *const usage_text =
     "usage: mobshift report RESULTS.db -o REPORT.html [--max-cases N] [--gnuplot PROG]\n"
-    "                       [--timeout SECONDS]\n";
+    "                       [--timeout T]\n";
 
 static double now_s(void) {
   struct timespec t;
@@ -98,30 +98,35 @@ typedef struct report_opts {
   double timeout; /* [s] */
 } report_opts;
 
+enum { REP_OUTPUT, REP_GNUPLOT, REP_MAX_CASES, REP_TIMEOUT };
+
+static const ms_cli_opt report_opts_table[] = {{"--output", "-o", 1, REP_OUTPUT},
+                                               {"--gnuplot", NULL, 1, REP_GNUPLOT},
+                                               {"--max-cases", NULL, 1, REP_MAX_CASES},
+                                               {"--timeout", NULL, 1, REP_TIMEOUT},
+                                               {NULL, NULL, 0, 0}};
+
 /* 0 ok, else the exit status (2: usage). */
 static int parse_args(int argc, char **argv, report_opts *o, int *help) {
   *help = 0;
-  for (int i = 1; i < argc; i++) {
-    const char *a = argv[i];
-    int has = i + 1 < argc;
-    if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-      *help = 1;
-      return 0;
-    } else if (!strcmp(a, "-o") && has) {
-      o->out = argv[++i];
-    } else if (!strcmp(a, "--gnuplot") && has) {
-      o->gnuplot = argv[++i];
-    } else if (!strcmp(a, "--max-cases") && has) {
-      if (!ms_cli_parse_long("report", "--max-cases", argv[++i], 0, 100000, &o->max_cases))
-        return 2;
-    } else if (!strcmp(a, "--timeout") && has) {
-      if (!ms_cli_parse_duration("report", "--timeout", argv[++i], 1, &o->timeout)) return 2;
-    } else if (a[0] == '-' && a[1]) {
-      return fprintf(stderr, "mobshift report: unknown option or missing value '%s'\n", a), 2;
-    } else if (!o->db) {
-      o->db = a;
-    } else {
-      return fprintf(stderr, "mobshift report: one store only ('%s')\n", a), 2;
+  ms_cli_args a;
+  ms_cli_args_init(&a, "report", argc, argv, report_opts_table);
+  for (int id; (id = ms_cli_args_next(&a)) != MS_CLI_ARG_END;) {
+    switch (id) {
+      case MS_CLI_ARG_HELP: *help = 1; return 0;
+      case MS_CLI_ARG_ERROR: return 2;
+      case MS_CLI_ARG_POSITIONAL:
+        if (o->db) return ms_cli_usage_error("report", "one store only ('%s')", a.value);
+        o->db = a.value;
+        break;
+      case REP_OUTPUT: o->out = a.value; break;
+      case REP_GNUPLOT: o->gnuplot = a.value; break;
+      case REP_MAX_CASES:
+        if (!ms_cli_parse_long("report", a.opt, a.value, 0, 100000, &o->max_cases)) return 2;
+        break;
+      case REP_TIMEOUT:
+        if (!ms_cli_parse_duration("report", a.opt, a.value, 1, &o->timeout)) return 2;
+        break;
     }
   }
   if (!o->db || !o->out) return fprintf(stderr, "%s", usage_text), 2;
@@ -180,7 +185,17 @@ int ms_cmd_report(int argc, char **argv) {
         "the errors against time and, for a MOB, the neighbours' relative motion; the\n"
         "failed cases with their reasons. Plots by gnuplot (--gnuplot PROG, default\n"
         "gnuplot, under a wall-clock limit --timeout, default 120 s). -o FILE (\"-\":\n"
-        "standard output) is written whole or not at all. docs/report.md.\n",
+        "standard output) is written whole or not at all. docs/report.md.\n\n"
+        "options:\n"
+        "  -o, --output FILE  the HTML report (required; '-': standard output)\n"
+        "  --max-cases N      recorded cases plotted, at most (default 24)\n"
+        "  --gnuplot PROG     gnuplot for the plots (default gnuplot)\n"
+        "  --timeout T        gnuplot's wall-clock limit: seconds or 90s, 5min (default\n"
+        "                     120)\n"
+        "  -h, --help         this help\n\n"
+        "Every option also as --opt=value.\n"
+        "exit status: 0 ok; 1 a bad store, a failed plot or a write error; 2 usage; 128+N\n"
+        "stopped by signal N.\n",
         usage_text);
     return 0;
   }
