@@ -203,9 +203,16 @@ static int run_gnuplot(const plot_opts *o, const char *tmp) {
   return rc;
 }
 
+/* Paths of the data files gnuplot reads, in the temporary directory. */
+typedef struct plot_paths {
+  char module[SEE_MAX_MODULES][MS_CLI_PATH_MAX + 32];
+  char spectra[SEE_MAX_MODULES][MS_CLI_PATH_MAX + 32];
+  char bridge[SEE_MAX_BRIDGES][MS_CLI_PATH_MAX + 32];
+} plot_paths;
+
 /* The figures' inputs: the modules, their spectra, the bridges. */
 static int plot_inputs(see_run *r, const char *tmp, ms_plot_module *mods, ms_plot_bridge *br,
-                       char (*spectra)[MS_CLI_PATH_MAX + 32]) {
+                       plot_paths *p) {
   ms_wf_prediction *pred = NULL;
   ms_error err;
   if (r->has_model && r->has_env &&
@@ -213,16 +220,18 @@ static int plot_inputs(see_run *r, const char *tmp, ms_plot_module *mods, ms_plo
     fprintf(stderr, "mobshift plot: no spectral prediction: %s\n", err.message);
   int ok = 1;
   for (int k = 0; k < r->n_modules && ok; k++) {
-    mods[k] =
-        (ms_plot_module){r->module_name[k], r->module_csv[k], &r->modules[k], NULL, 0, {""}};
+    snprintf(p->module[k], sizeof p->module[k], "%s/module_%d.csv", tmp, k);
+    mods[k] = (ms_plot_module){
+        .name = r->module_name[k], .csv = p->module[k], .table = &r->modules[k]};
     if (r->has_model)
-      ok = module_spectra(r, k, pred, tmp, spectra[k], sizeof spectra[k], &mods[k]);
+      ok = module_spectra(r, k, pred, tmp, p->spectra[k], sizeof p->spectra[k], &mods[k]);
   }
   ms_wf_prediction_free(pred);
   const ms_mb_bridge_def *b = &r->mb.bridge;
   for (int j = 0; j < r->n_bridges; j++) {
-    br[j] =
-        (ms_plot_bridge){r->bridge_name[j], r->bridge_csv[j], &r->bridges[j], 0, 0, 0, 0, 0};
+    snprintf(p->bridge[j], sizeof p->bridge[j], "%s/bridge_%d.csv", tmp, j);
+    br[j] = (ms_plot_bridge){
+        .name = r->bridge_name[j], .csv = p->bridge[j], .table = &r->bridges[j]};
     if (r->has_mb) {
       br[j].longitudinal = b->tol_longitudinal, br[j].lateral = b->tol_lateral;
       br[j].vertical = b->tol_vertical, br[j].heading_deg = b->tol_heading_deg;
@@ -232,12 +241,26 @@ static int plot_inputs(see_run *r, const char *tmp, ms_plot_module *mods, ms_plo
   return ok;
 }
 
+/* The columns the script reads of one table into path; 0 with a message. */
+static int write_data(const ms_run_table *t, const ms_plot_columns *used, const char *path) {
+  ms_report_text d;
+  ms_report_text_init(&d);
+  ms_error err;
+  int ok = ms_plot_data_write(t, used, &d, &err) == MS_OK;
+  if (!ok) fprintf(stderr, "mobshift plot: %s\n", err.message);
+  ok = ok && write_tmp(path, &d);
+  ms_report_text_free(&d);
+  return ok;
+}
+
 static int make_plots(see_run *r, const plot_opts *o, const char *out) {
   const char *tmp = getenv("TMPDIR");
   ms_plot_module mods[SEE_MAX_MODULES];
   ms_plot_bridge br[SEE_MAX_BRIDGES];
-  char spectra[SEE_MAX_MODULES][MS_CLI_PATH_MAX + 32];
-  if (!plot_inputs(r, tmp, mods, br, spectra)) return 1;
+  plot_paths *paths = malloc(sizeof *paths);
+  if (!paths) return fprintf(stderr, "mobshift plot: out of memory\n"), 1;
+  int rc = 1;
+  if (!plot_inputs(r, tmp, mods, br, paths)) goto done;
   ms_plot_def def = ms_plot_def_default();
   def.out_dir = tmp, def.format = o->format, def.warmup = r->warmup;
   def.watch[0] = o->watch[0], def.watch[1] = o->watch[1];
@@ -245,13 +268,16 @@ static int make_plots(see_run *r, const plot_opts *o, const char *out) {
   ms_report_text script, names;
   ms_report_text_init(&script), ms_report_text_init(&names);
   ms_error err;
-  int rc = 1;
   char path[MS_CLI_PATH_MAX + 32];
   snprintf(path, sizeof path, "%s/plots.gp", tmp);
-  if (ms_plot_script(&def, mods, r->n_modules, br, r->n_bridges, &script, &names, &err) !=
-      MS_OK)
-    fprintf(stderr, "mobshift plot: %s\n", err.message);
-  else if (write_tmp(path, &script) && (rc = run_gnuplot(o, tmp)) == 0) {
+  int ok = ms_plot_script(&def, mods, r->n_modules, br, r->n_bridges, &script, &names, &err) ==
+           MS_OK;
+  if (!ok) fprintf(stderr, "mobshift plot: %s\n", err.message);
+  for (int k = 0; ok && k < r->n_modules; k++)
+    ok = write_data(mods[k].table, &mods[k].used, mods[k].csv);
+  for (int j = 0; ok && j < r->n_bridges; j++)
+    ok = write_data(br[j].table, &br[j].used, br[j].csv);
+  if (ok && write_tmp(path, &script) && (rc = run_gnuplot(o, tmp)) == 0) {
     int n = copy_figures(tmp, out, names.s ? names.s : (char[]){""});
     if (n < 0)
       rc = 1;
@@ -260,6 +286,8 @@ static int make_plots(see_run *r, const plot_opts *o, const char *out) {
               out);
   }
   ms_report_text_free(&script), ms_report_text_free(&names);
+done:
+  free(paths);
   return rc;
 }
 

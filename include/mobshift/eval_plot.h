@@ -93,11 +93,19 @@ void ms_wf_prediction_vertical(const ms_wf_prediction *p, double psi, const doub
 
 /* -------------------------------------------------------------- the figures -- */
 
+/* The columns of a table a script reads, in the order of its data file. */
+#define MS_PLOT_MAX_USED 128
+typedef struct ms_plot_columns {
+  int n;
+  int col[MS_PLOT_MAX_USED]; /* column indices of the table; col[0] is the time */
+} ms_plot_columns;
+
 /* One module's time series (timeseries.csv of run, module_NAME.csv of a MOB run). */
 typedef struct ms_plot_module {
   const char *name;          /* the module's name ("" for a single module run) */
-  const char *csv;           /* path gnuplot reads */
-  const ms_run_table *table; /* its columns */
+  const char *csv;           /* the data file gnuplot reads: ms_plot_data_write's */
+  const ms_run_table *table; /* the run's table */
+  ms_plot_columns used;      /* set by ms_plot_script: the columns in csv */
   const char *spectra;       /* a data file of the spectra (ms_plot_spectra_write) or NULL */
   int n_spectra;             /* points in it */
   char spectra_names[4][32]; /* their names */
@@ -106,8 +114,9 @@ typedef struct ms_plot_module {
 /* One joint of a MOB run (bridge_K.csv) and its bridge's tolerances. */
 typedef struct ms_plot_bridge {
   const char *name; /* "bridge_1" */
-  const char *csv;
+  const char *csv;  /* the data file, as for a module */
   const ms_run_table *table;
+  ms_plot_columns used;
   double longitudinal, lateral, vertical; /* usable within these [m] */
   double heading_deg;                     /* [deg] */
   double speed;                           /* [m/s] */
@@ -131,10 +140,16 @@ ms_plot_def ms_plot_def_default(void);
  * changes (the events after t = 0) are dotted vertical lines on every time axis. The
  * script also writes OUT/ranges.csv (figure,column,min,max after the warm-up, by
  * gnuplot's stats: what it read). The names of the figures, in order, go to names
- * (one per line). */
-ms_status ms_plot_script(const ms_plot_def *def, const ms_plot_module *mods, int n_mods,
-                         const ms_plot_bridge *bridges, int n_bridges, ms_report_text *script,
+ * (one per line). gnuplot reads each module's and bridge's csv: a table of only the
+ * columns the figures use (a fourth of a run's, so gnuplot parses a fourth of the
+ * text), which the caller writes with ms_plot_data_write after this call, from the
+ * columns it sets in each one's `used`. */
+ms_status ms_plot_script(const ms_plot_def *def, ms_plot_module *mods, int n_mods,
+                         ms_plot_bridge *bridges, int n_bridges, ms_report_text *script,
                          ms_report_text *names, ms_error *err);
+/* The columns used of t (header and every row, comma-separated) into out. */
+ms_status ms_plot_data_write(const ms_run_table *t, const ms_plot_columns *used,
+                             ms_report_text *out, ms_error *err);
 
 /* The spectra of a module's points' vertical motion (columns POINT_z) after the warm-up
  * (Welch: segments of a power of 2 samples from 64 to 1024, the largest with at least 8

@@ -23,7 +23,19 @@ ms_plot_def ms_plot_def_default(void) {
 typedef struct fig_ctx {
   const ms_plot_def *def;
   ms_report_text *t, *names;
+  ms_plot_columns *used; /* the columns of the table being drawn that the script reads */
 } fig_ctx;
+
+/* The data file's column number (from 1) of the table's column col: its place among the
+ * columns used so far, added at the end when new (the time is always the first). */
+static int slot(fig_ctx *c, int col) {
+  ms_plot_columns *u = c->used;
+  for (int i = 0; i < u->n; i++)
+    if (u->col[i] == col) return i + 1;
+  if (u->n == MS_PLOT_MAX_USED) return 1; /* never with the figures here (< 64 columns) */
+  u->col[u->n++] = col;
+  return u->n;
+}
 
 /* s inside a single-quoted gnuplot string ('' is a quote). */
 static void gp_str(ms_report_text *t, const char *s) {
@@ -89,7 +101,7 @@ static void range(fig_ctx *c, const char *fig, const char *csv, int col, const c
   ms_report_text_printf(c->t,
                         " using (column(1) >= %.10g ? column(%d) * %.10g : NaN) nooutput\n"
                         "print sprintf('%s,%s,%%.10g,%%.10g', STATS_min, STATS_max)\n",
-                        c->def->warmup, col + 1, scale, fig, label);
+                        c->def->warmup, slot(c, col), scale, fig, label);
 }
 
 /* One series against time: csv column col times scale, line type lt. */
@@ -97,8 +109,8 @@ static void series(fig_ctx *c, const char *csv, int col, double scale, int lt,
                    const char *title, int first) {
   ms_report_text_printf(c->t, "%s", first ? "plot " : ", ");
   data(c, csv);
-  ms_report_text_printf(c->t, " using 1:(column(%d) * %.10g) with lines lt %d title '", col + 1,
-                        scale, lt);
+  ms_report_text_printf(c->t, " using 1:(column(%d) * %.10g) with lines lt %d title '",
+                        slot(c, col), scale, lt);
   gp_text(c->t, title);
   ms_report_text_printf(c->t, "'");
 }
@@ -155,7 +167,8 @@ static void footprint_figure(fig_ctx *c, const ms_plot_module *m, const char *p)
                         "set size ratio -1\nset parametric\nset trange [0:2*pi]\n"
                         "plot ");
   data(c, m->csv);
-  ms_report_text_printf(c->t, " using %d:%d with lines lt 1 title 'trace'", ce + 1, cn + 1);
+  ms_report_text_printf(c->t, " using %d:%d with lines lt 1 title 'trace'", slot(c, ce),
+                        slot(c, cn));
   for (int k = 0; k < 2; k++)
     ms_report_text_printf(c->t,
                           ", %.6g*sin(t), %.6g*cos(t) with lines lt %d lc rgb 'black' lw %d "
@@ -273,8 +286,11 @@ static void spectra_figure(fig_ctx *c, const ms_plot_module *m, const char *p) {
   ms_report_text_printf(c->t, "unset multiplot\n");
 }
 
-static void bridge_figure(fig_ctx *c, const ms_plot_bridge *b) {
+static void bridge_figure(fig_ctx *c, ms_plot_bridge *b) {
   const ms_run_table *T = b->table;
+  b->used.n = 0;
+  c->used = &b->used;
+  slot(c, 0);
   struct {
     const char *col, *label;
     double scale, tol;
@@ -330,7 +346,10 @@ static void setup(fig_ctx *c) {
   ms_report_text_printf(t, "/ranges.csv'\nprint 'figure,column,min,max'\n");
 }
 
-static void module_figures(fig_ctx *c, const ms_plot_module *m) {
+static void module_figures(fig_ctx *c, ms_plot_module *m) {
+  m->used.n = 0;
+  c->used = &m->used;
+  slot(c, 0);
   char p[80];
   snprintf(p, sizeof p, "%s%s", m->name, m->name[0] ? "_" : "");
   pose_figure(c, m, p);
@@ -348,17 +367,30 @@ static void module_figures(fig_ctx *c, const ms_plot_module *m) {
   spectra_figure(c, m, p);
 }
 
-ms_status ms_plot_script(const ms_plot_def *def, const ms_plot_module *mods, int n_mods,
-                         const ms_plot_bridge *bridges, int n_bridges, ms_report_text *script,
+ms_status ms_plot_script(const ms_plot_def *def, ms_plot_module *mods, int n_mods,
+                         ms_plot_bridge *bridges, int n_bridges, ms_report_text *script,
                          ms_report_text *names, ms_error *err) {
   if (strcmp(def->format, "svg") && strcmp(def->format, "png"))
     return ms_error_set(err, MS_ERR_ARG, "plot: format '%s' (svg or png)", def->format);
-  fig_ctx c = {def, script, names};
+  fig_ctx c = {def, script, names, NULL};
   setup(&c);
   for (int i = 0; i < n_mods; i++) module_figures(&c, &mods[i]);
   for (int j = 0; j < n_bridges; j++) bridge_figure(&c, &bridges[j]);
   ms_report_text_printf(script, "\nunset print\n");
   if (script->failed || names->failed)
     return ms_error_set(err, MS_ERR_NOMEM, "plot: out of memory");
+  return MS_OK;
+}
+
+ms_status ms_plot_data_write(const ms_run_table *t, const ms_plot_columns *used,
+                             ms_report_text *out, ms_error *err) {
+  for (int i = 0; i < used->n; i++)
+    ms_report_text_printf(out, "%s%s", i ? "," : "", t->names[used->col[i]]);
+  ms_report_text_printf(out, "\n");
+  for (long r = 0; r < t->n_rows; r++)
+    for (int i = 0; i < used->n; i++)
+      ms_report_text_printf(out, "%.10g%s", ms_run_table_at(t, r, used->col[i]),
+                            i + 1 < used->n ? "," : "\n");
+  if (out->failed) return ms_error_set(err, MS_ERR_NOMEM, "plot: out of memory");
   return MS_OK;
 }
