@@ -57,6 +57,8 @@ static const ms_cli_command commands[] = {
     {"export", "write a recorded case's time series from a results store", ms_cmd_export},
     {"report", "an HTML report (tables, gnuplot plots) of a results store", ms_cmd_report},
     {"capability", "DP capability polar of a module (Level 1, static balance)", ms_cmd_capability},
+    {"plot", "the standard gnuplot figures of a run directory", ms_cmd_plot},
+    {"view", "one self-contained HTML file animating a run (top view, strip)", ms_cmd_view},
 };
 static const int n_commands = (int)(sizeof commands / sizeof commands[0]);
 
