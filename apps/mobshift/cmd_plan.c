@@ -62,9 +62,10 @@ static void plan_usage(FILE *out) {
           "\n"
           "options:\n"
           "  --db FILE        the results store (created if missing)\n"
-          "  -j N             worker processes (default 1, at most %d)\n"
-          "  --wall-limit T   wall-clock limit of one case (default: the plan's wall_limit;\n"
-          "                   0: none); a case past it is killed and fails\n"
+          "  -j, --jobs N     worker processes (default 1, at most %d)\n"
+          "  --wall-limit T   wall-clock limit of one case: seconds or 90s, 10min, 1h\n"
+          "                   (default: the plan's wall_limit; 0: none); a case past it is\n"
+          "                   killed and fails\n"
           "  --shard I/N      only shard I of N (0 <= I < N): the cases whose rank in id\n"
           "                   order is I mod N, into a store of that shard alone (a job\n"
           "                   array); plan merge joins the shards' stores\n"
@@ -72,7 +73,11 @@ static void plan_usage(FILE *out) {
           "  --case ID        run this case alone in this process and print its metrics\n"
           "                   (name,unit,value; the same bits as in the plan's run); with\n"
           "                   --db also store it\n"
-          "  --quiet          no progress line\n"
+          "  --quiet          no progress line (else one every few seconds and a last one\n"
+          "                   when the run ends)\n"
+          "  -o, --output F   plan merge: the new store\n"
+          "  -h, --help       this help\n"
+          "Every option also as --opt=value.\n"
           "plan status prints the counts per status, the criteria met, the time spent;\n"
           "--cases one line per case (id, status, runs, wall time, names, reason); --case ID\n"
           "its stored metrics in the format of run --case. plan list prints each case's id,\n"
@@ -88,43 +93,51 @@ static void plan_usage(FILE *out) {
 #endif
 }
 
+enum { PR_DB, PR_CASE, PR_SHARD, PR_JOBS, PR_WALL_LIMIT, PR_RETRY_FAILED, PR_QUIET };
+
+static const ms_cli_opt plan_run_opts[] = {
+    {"--db", NULL, 1, PR_DB},           {"--case", NULL, 1, PR_CASE},
+    {"--shard", NULL, 1, PR_SHARD},     {"-j", "--jobs", 1, PR_JOBS},
+    {"--wall-limit", NULL, 1, PR_WALL_LIMIT}, {"--retry-failed", NULL, 0, PR_RETRY_FAILED},
+    {"--quiet", NULL, 0, PR_QUIET},     {NULL, NULL, 0, 0}};
+
+/* A results store given to opt: an SQLite file, never standard output; 0 with a message. */
+static int store_path_ok(const char *cmd, const char *opt, const char *v) {
+  if (strcmp(v, "-") && v[0]) return 1;
+  ms_cli_usage_error(cmd, "%s names a results store (an SQLite file), not '%s'", opt, v);
+  return 0;
+}
+
+/* One option of plan run into o; 0 after a message (a usage error). */
+static int plan_run_option(plan_opts *o, int id, const char *opt, const char *v) {
+  ms_error err;
+  switch (id) {
+    case PR_DB: o->db = v; return store_path_ok("plan", opt, v);
+    case PR_CASE: o->case_id = v; return 1;
+    case PR_SHARD:
+      if (ms_eval_shard_parse(v, &o->shard, &o->n_shards, &err) == MS_OK) return 1;
+      return fprintf(stderr, "mobshift plan: %s\n", err.message), 0;
+    case PR_JOBS: return ms_cli_parse_long("plan", opt, v, 1, PLAN_MAX_WORKERS, &o->workers);
+    case PR_WALL_LIMIT: return ms_cli_parse_duration("plan", opt, v, 0, &o->wall_limit);
+    case PR_RETRY_FAILED: o->retry_failed = 1; return 1;
+    case PR_QUIET: o->quiet = 1; return 1;
+  }
+  return 0;
+}
+
 static int parse_run(int argc, char **argv, plan_opts *o) {
   memset(o, 0, sizeof *o);
   o->workers = 1, o->wall_limit = -1, o->n_shards = 1;
-  for (int i = 2; i < argc; i++) {
-    const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-      plan_usage(stdout);
-      return 0;
-    } else if (!strcmp(a, "--quiet")) {
-      o->quiet = 1;
-    } else if (!strcmp(a, "--retry-failed")) {
-      o->retry_failed = 1;
-    } else if (!strcmp(a, "--db") || !strcmp(a, "--case")) {
-      if (!v) return fprintf(stderr, "mobshift plan: %s needs a value\n", a), 2;
-      if (a[2] == 'd')
-        o->db = v;
-      else
-        o->case_id = v;
-      i++;
-    } else if (!strcmp(a, "--shard")) {
-      ms_error err;
-      if (!v) return fprintf(stderr, "mobshift plan: %s needs a value\n", a), 2;
-      if (ms_eval_shard_parse(v, &o->shard, &o->n_shards, &err) != MS_OK)
-        return fprintf(stderr, "mobshift plan: %s\n", err.message), 2;
-      i++;
-    } else if (!strcmp(a, "-j")) {
-      if (!ms_cli_parse_long("plan", a, v, 1, PLAN_MAX_WORKERS, &o->workers)) return 2;
-      i++;
-    } else if (!strcmp(a, "--wall-limit")) {
-      if (!ms_cli_parse_duration("plan", a, v, 0, &o->wall_limit)) return 2;
-      i++;
-    } else if (a[0] == '-' && a[1]) {
-      return fprintf(stderr, "mobshift plan: unknown option '%s' (see --help)\n", a), 2;
-    } else if (!o->plan) {
-      o->plan = a;
-    } else {
-      return fprintf(stderr, "mobshift plan: one plan file only ('%s')\n", a), 2;
+  ms_cli_args a;
+  ms_cli_args_init(&a, "plan", argc - 1, argv + 1, plan_run_opts); /* argv[1] is "run" */
+  for (int id; (id = ms_cli_args_next(&a)) != MS_CLI_ARG_END;) {
+    if (id == MS_CLI_ARG_HELP) return plan_usage(stdout), 0;
+    if (id == MS_CLI_ARG_ERROR) return 2;
+    if (id == MS_CLI_ARG_POSITIONAL) {
+      if (o->plan) return ms_cli_usage_error("plan", "one plan file only ('%s')", a.value);
+      o->plan = a.value;
+    } else if (!plan_run_option(o, id, a.opt, a.value)) {
+      return 2;
     }
   }
   if (!o->plan || (!o->db && !o->case_id)) {
@@ -771,13 +784,28 @@ done:
 
 /* ---------------------------------------------------- list and status -- */
 
-static int list_plan(int argc, char **argv) {
-  if (argc != 3 || argv[2][0] == '-') {
-    if (argc == 3 && (!strcmp(argv[2], "--help") || !strcmp(argv[2], "-h")))
-      return plan_usage(stdout), 0;
-    return plan_usage(stderr), 2;
+static const ms_cli_opt no_opts[] = {{NULL, NULL, 0, 0}};
+
+/* The one positional argument of a sub-command without options (plan list). */
+static int one_argument(const char *cmd, int argc, char **argv, const char **arg) {
+  ms_cli_args a;
+  ms_cli_args_init(&a, cmd, argc, argv, no_opts);
+  *arg = NULL;
+  for (int id; (id = ms_cli_args_next(&a)) != MS_CLI_ARG_END;) {
+    if (id == MS_CLI_ARG_HELP) return plan_usage(stdout), 0;
+    if (id == MS_CLI_ARG_ERROR) return 2;
+    if (*arg) return ms_cli_usage_error(cmd, "one plan file only ('%s')", a.value);
+    *arg = a.value;
   }
-  ms_eval_plan *plan = load_plan(argv[2]);
+  if (!*arg) return plan_usage(stderr), 2;
+  return -1;
+}
+
+static int list_plan(int argc, char **argv) {
+  const char *path;
+  int rc = one_argument("plan list", argc - 1, argv + 1, &path);
+  if (rc >= 0) return rc;
+  ms_eval_plan *plan = load_plan(path);
   if (!plan) return 1;
   char json[4096];
   for (int i = 0; i < ms_eval_plan_case_count(plan); i++) {
@@ -798,21 +826,22 @@ static int print_row(const ms_eval_case_row *r, void *user) {
   return 0;
 }
 
+static const ms_cli_opt status_opts[] = {
+    {"--cases", NULL, 0, 0}, {"--case", NULL, 1, 1}, {NULL, NULL, 0, 0}};
+
 static int status_cmd(int argc, char **argv) {
   const char *db = NULL, *case_id = NULL;
   int cases = 0;
-  for (int i = 2; i < argc; i++) {
-    if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) return plan_usage(stdout), 0;
-    if (!strcmp(argv[i], "--cases"))
-      cases = 1;
-    else if (!strcmp(argv[i], "--case") && i + 1 < argc)
-      case_id = argv[++i];
-    else if (argv[i][0] == '-')
-      return fprintf(stderr, "mobshift plan: unknown option '%s'\n", argv[i]), 2;
-    else if (!db)
-      db = argv[i];
-    else
-      return fprintf(stderr, "mobshift plan: one store only ('%s')\n", argv[i]), 2;
+  ms_cli_args a;
+  ms_cli_args_init(&a, "plan status", argc - 1, argv + 1, status_opts);
+  for (int id; (id = ms_cli_args_next(&a)) != MS_CLI_ARG_END;) {
+    if (id == MS_CLI_ARG_HELP) return plan_usage(stdout), 0;
+    if (id == MS_CLI_ARG_ERROR) return 2;
+    if (id == 0) cases = 1;
+    if (id == 1) case_id = a.value;
+    if (id != MS_CLI_ARG_POSITIONAL) continue;
+    if (db) return ms_cli_usage_error("plan status", "one store only ('%s')", a.value);
+    db = a.value;
   }
   if (!db) return plan_usage(stderr), 2;
   ms_eval_store *s = NULL;
@@ -854,20 +883,17 @@ static int merge_cmd(int argc, char **argv) {
   const char **in = malloc(sizeof *in * (size_t)argc);
   int n = 0;
   if (!in) return fprintf(stderr, "mobshift plan: out of memory\n"), 1;
-  for (int i = 2; i < argc; i++) {
-    if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+  static const ms_cli_opt merge_opts[] = {{"--output", "-o", 1, 0}, {NULL, NULL, 0, 0}};
+  ms_cli_args a;
+  ms_cli_args_init(&a, "plan merge", argc - 1, argv + 1, merge_opts);
+  for (int id; (id = ms_cli_args_next(&a)) != MS_CLI_ARG_END;) {
+    if (id == MS_CLI_ARG_HELP || id == MS_CLI_ARG_ERROR) {
       free(in);
-      return plan_usage(stdout), 0;
+      return id == MS_CLI_ARG_HELP ? (plan_usage(stdout), 0) : 2;
     }
-    if (!strcmp(argv[i], "-o") && i + 1 < argc)
-      out = argv[++i];
-    else if (argv[i][0] == '-') {
-      free(in);
-      return fprintf(stderr, "mobshift plan merge: unknown option or missing value '%s'\n",
-                     argv[i]),
-             2;
-    } else
-      in[n++] = argv[i];
+    if (id == 0 && !store_path_ok("plan merge", a.opt, a.value)) return free(in), 2;
+    if (id == 0) out = a.value;
+    else in[n++] = a.value;
   }
   if (!out || n < 1) {
     free(in);
@@ -936,31 +962,35 @@ static int export_row(const ms_eval_sample *x, void *user) {
 int ms_cmd_export(int argc, char **argv) {
   const char *db = NULL, *id = NULL, *out = "-";
   int csv = 0;
-  for (int i = 1; i < argc; i++) {
-    const char *a = argv[i];
-    if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+  static const ms_cli_opt export_opts[] = {
+      {"--csv", NULL, 0, 0}, {"--case", NULL, 1, 1}, {"--output", "-o", 1, 2}, {NULL, NULL, 0, 0}};
+  ms_cli_args a;
+  ms_cli_args_init(&a, "export", argc, argv, export_opts);
+  for (int k; (k = ms_cli_args_next(&a)) != MS_CLI_ARG_END;) {
+    if (k == MS_CLI_ARG_HELP) {
       printf(
           "usage: mobshift export RESULTS.db --case ID --csv [-o FILE]\n\n"
           "Writes the recorded time series of a case (a case whose design, scenario or\n"
           "environment is marked `record: true` in the plan) as CSV: one row per module and\n"
-          "sample, decimated by the plan's record_every (docs/eval.md). -o FILE (default\n"
-          "standard output) is written whole or not at all.\n");
+          "sample, decimated by the plan's record_every (docs/eval.md), units in the\n"
+          "header. The file is written whole or not at all.\n\n"
+          "options:\n"
+          "  --case ID          the case (its id from plan list or plan status --cases)\n"
+          "  --csv              CSV (the one format)\n"
+          "  -o, --output FILE  the file (default '-': standard output)\n"
+          "  -h, --help         this help\n\n"
+          "Every option also as --opt=value.\n"
+          "exit status: 0 ok; 1 a bad store, a case without a series or a write error;\n"
+          "2 usage.\n");
       return 0;
     }
-    if (!strcmp(a, "--csv"))
-      csv = 1;
-    else if ((!strcmp(a, "--case") || !strcmp(a, "-o")) && i + 1 < argc) {
-      if (a[1] == 'o')
-        out = argv[++i];
-      else
-        id = argv[++i];
-    } else if (a[0] == '-') {
-      return fprintf(stderr, "mobshift export: unknown option or missing value '%s'\n", a), 2;
-    } else if (!db) {
-      db = a;
-    } else {
-      return fprintf(stderr, "mobshift export: one store only ('%s')\n", a), 2;
-    }
+    if (k == MS_CLI_ARG_ERROR) return 2;
+    if (k == 0) csv = 1;
+    if (k == 1) id = a.value;
+    if (k == 2) out = a.value;
+    if (k != MS_CLI_ARG_POSITIONAL) continue;
+    if (db) return ms_cli_usage_error("export", "one store only ('%s')", a.value);
+    db = a.value;
   }
   if (!db || !id || !csv) {
     fprintf(stderr, "usage: mobshift export RESULTS.db --case ID --csv [-o FILE]\n");
