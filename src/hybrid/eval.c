@@ -147,6 +147,28 @@ double hy_read_num(ms_eval *ev, uint32_t slot, int var) {
       const uint32_t cat = rd >> HY_RD_CAT_SHIFT, s = rd & HY_RD_SLOT_MASK;
       if (cat == HY_CAT_X) return ev_x(ev)[p->off[HY_CAT_X] + s];
       if (cat == HY_CAT_D) return w->d[p->off[HY_CAT_D] + s];
+    } else if (rd & HY_RD_CONN) {
+      /* An input not connected (its own value: written by others), or connected to a
+       * live component's plain state or output: read in place. Anything else (a dead
+       * source, one that is itself connected or defined) takes the slow path, which
+       * also detects loops. */
+      const hy_conn *c = &w->cn[p->coff + (size_t)p->type->vars[var].conn];
+      if (!c->src.gen) {
+        HY_FOREIGN(ev);
+        const uint32_t cat = rd >> HY_RD_CAT_SHIFT & 0x3fu, s = rd & HY_RD_SLOT_MASK;
+        if (cat == HY_CAT_X) return ev_x(ev)[p->off[HY_CAT_X] + s];
+        if (cat == HY_CAT_D) return w->d[p->off[HY_CAT_D] + s];
+      }
+      const hy_comp *q = hy_comp_of(w, c->src);
+      if (q && (unsigned)c->var < (unsigned)q->type->nvars) {
+        const uint32_t r2 = q->type->rd[c->var];
+        if (!(r2 & HY_RD_SLOW)) {
+          HY_FOREIGN(ev);
+          const uint32_t cat = r2 >> HY_RD_CAT_SHIFT, s = r2 & HY_RD_SLOT_MASK;
+          if (cat == HY_CAT_X) return ev_x(ev)[q->off[HY_CAT_X] + s];
+          if (cat == HY_CAT_D) return w->d[q->off[HY_CAT_D] + s];
+        }
+      }
     }
   }
   return read_num_slow(ev, slot, var);
@@ -510,7 +532,7 @@ ms_status hy_apply_writes(ms_world *w) {
       case HY_W_SET_REMOVE:
         hy_sets_fresh(w);
         hy_set_erase(&w->s[p->off[HY_CAT_S] + (size_t)v->slot], wr->other);
-        if (p->type->has_ext_sync) w->refs_dirty = true;
+        if (p->type->has_ext_sync) hy_refs_set_removed(w, wr->c.index, wr->var, wr->other);
         break;
       case HY_W_SET_CLEAR:
         w->s[p->off[HY_CAT_S] + (size_t)v->slot].n = 0;

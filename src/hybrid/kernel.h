@@ -21,6 +21,7 @@ enum { HY_SYNC_LINK = 0, HY_SYNC_SET };
  * the slow path (an input that may be connected, a variable some mode defines
  * algebraically). */
 #define HY_RD_SLOW 0x80000000u
+#define HY_RD_CONN 0x40000000u /* with SLOW: an input with a connection and no algebraic definition */
 #define HY_RD_CAT_SHIFT 24
 #define HY_RD_SLOT_MASK 0x00ffffffu
 

@@ -662,7 +662,8 @@ static ms_status layout_type(ms_type *t, ms_error *err) {
       return ms_error_set(err, MS_ERR_LIMIT, "type %s: too many variables", t->name);
     }
     t->rd[i] = ((uint32_t)v->cat << HY_RD_CAT_SHIFT) | (uint32_t)v->slot |
-               ((alg[i] || v->conn >= 0) ? HY_RD_SLOW : 0u);
+               ((alg[i] || v->conn >= 0) ? HY_RD_SLOW : 0u) |
+               ((!alg[i] && v->conn >= 0) ? HY_RD_CONN : 0u);
   }
   free(alg);
   for (int k = 0; k < t->ntrans; k++) {
