@@ -1,5 +1,5 @@
 # mobshift — top-level wrapper around CMake.
-#   make demo    install what is missing, build, run the main demo
+#   make demo    install what is missing, build the CLI, run the main demo (build log to a file)
 #   make test    install what is missing, build, run the whole suite, then again under ASan+UBSan
 #   make check   build and run the suite (no install, no sanitizers): the quick loop
 #   make asan    the suite under AddressSanitizer + UndefinedBehaviorSanitizer
@@ -60,8 +60,19 @@ fuzz: deps
 	$(CMAKE) --build $(FUZZ) -j $(JOBS)
 	$(CMAKE) --build $(FUZZ) --target run-fuzz
 
-demo: deps build
-	$(CMAKE) --build $(BUILD) --target run-demo
+# The demo builds only what it runs (the CLI and the kernel example, not the tests) and
+# shows its own output: the build's goes to $(DEMO_LOG), printed if the build fails; the
+# build tool's progress lines around the demo's commands are left out (and make's
+# "Entering directory" lines: the demo runs as if make had not started it).
+DEMO_LOG = $(BUILD)/demo-build.log
+demo: deps
+	@mkdir -p $(BUILD)
+	@echo "make demo: building the CLI and the kernel example (log: $(DEMO_LOG))"
+	@{ test -f $(BUILD)/CMakeCache.txt || $(CMAKE) -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo; } \
+	  > $(DEMO_LOG) 2>&1 && $(CMAKE) --build $(BUILD) -j $(JOBS) --target kernel_demo mobshift_cli \
+	  >> $(DEMO_LOG) 2>&1 || { cat $(DEMO_LOG); echo "make demo: the build failed (log: $(DEMO_LOG))" >&2; exit 1; }
+	@env -u MAKEFLAGS -u MAKELEVEL bash -o pipefail -c '$(CMAKE) --build $(BUILD) --target run-demo 2>&1 \
+	  | grep -Ev "^\[ *[0-9]+%\] (Built target|Build information)|^\[[0-9]+/[0-9]+\] "'
 
 format:
 	clang-format -i $$(git ls-files '*.c' '*.h')

@@ -34,7 +34,8 @@ add_custom_target(run-demo
           --every 10 --out ${CMAKE_BINARY_DIR}/demo-mob3
   DEPENDS kernel_demo mobshift_cli
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-  USES_TERMINAL)
+  USES_TERMINAL
+  VERBATIM) # the titles' quotes (m2's) reach the shell of the Makefile generator quoted
 
 # The example controller plug-in (a shared object, docs/plugins.md).
 add_subdirectory(plugin-pid)
