@@ -8,8 +8,9 @@
  *   saturated_pct=... allocs_in_calls=0
  * and allocation_calm for the QP on the same sequence without the storms.
  * us_per_call is CPU time of this process per call. `bench_allocation N` runs N calls
- * per method (at most 1e5; for callgrind: `valgrind --tool=callgrind bench_allocation
- * 20000`, then divide the instructions of ms_alloc_solve by 4 N). */
+ * per method (at most 1e5); `bench_allocation N qp` (or `calm`) only the QP on the storm
+ * (or calm) sequence: for callgrind, `valgrind --tool=callgrind bench_allocation 20000
+ * qp`, then divide the instructions of ms_alloc_solve by N. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -99,8 +100,14 @@ int main(int argc, char **argv) {
       return 2;
     }
   }
+  const char *only = argc > 2 ? argv[2] : "";
+  if (strcmp(only, "calm") == 0) {
+    make_sequence(0);
+    return run(MS_ALLOC_QP, "allocation_calm");
+  }
   make_sequence(1);
   if (run(MS_ALLOC_QP, "allocation")) return 1;
+  if (strcmp(only, "qp") == 0) return 0;
   if (run(MS_ALLOC_EXTENDED, "allocation")) return 1;
   if (run(MS_ALLOC_PSEUDO_INVERSE, "allocation")) return 1;
   make_sequence(0); /* the same without the storm stretches */

@@ -216,6 +216,8 @@ ms_status ms_alloc_compile(const ms_alloc_def *def, ms_alloc *a, ms_error *err) 
     double r = a->t_scale / t->t_max_pos;
     a->w_scaled[i] = t->weight * r * r;
     a->cos_a[i] = cos(t->angle), a->sin_a[i] = sin(t->angle);
+    for (int k = 0; k < t->n_sectors; k++)
+      a->sector_w[i][k] = ms_wrap_2pi(t->sectors[k][1] - t->sectors[k][0]);
     a->n_vars_full += t->kind == MS_ALLOC_AZIMUTH ? 2 : 1;
   }
   a->h_max = MS_PI / def->polygon_sides;
@@ -257,18 +259,20 @@ typedef struct plan {
 
 /* Allowed arc of an azimuth within reach r of a0, minus its sectors, as a cone of
  * half-width <= h_max; *lo, *hi relative to a0. 0 when nothing is allowed. */
-static int azimuth_cone(const ms_alloc_thruster_def *t, double a0, double r, double h_max,
-                        double *lo, double *hi) {
+static int azimuth_cone(const ms_alloc_thruster_def *t, const double *sector_w, double a0,
+                        double r, double h_max, double *lo, double *hi) {
   double pl[1 + 3 * MS_ALLOC_MAX_SECTORS * 2][2];
   int np = 1;
   r = fmin(r, MS_PI);
   pl[0][0] = -r, pl[0][1] = r;
   for (int k = 0; k < t->n_sectors; k++) {
     double f = ms_wrap_pi(t->sectors[k][0] - a0);
-    double w = ms_wrap_2pi(t->sectors[k][1] - t->sectors[k][0]);
+    double w = sector_w[k];
     if (!(w > 0)) continue;
     for (int c = -1; c <= 1; c++) {
       double s0 = f + c * MS_TWO_PI, s1 = s0 + w; /* open forbidden interval (s0, s1) */
+      /* Every piece lies in [-r, r]: a shift that misses it leaves them all. */
+      if (s1 <= -r || s0 >= r) continue;
       int m = 0;
       double out[sizeof pl / sizeof pl[0]][2];
       for (int j = 0; j < np; j++) {
@@ -324,8 +328,11 @@ static void plan_azimuth(const ms_alloc *a, const ms_alloc_state *s, const ms_al
   double U = fmin(t->t_max_pos, m0 + dm), L = lower ? m0 - dm : 0;
   if (!(L > 0)) L = 0;
   double lo, hi;
-  p->use = azimuth_cone(t, a0, t->rate_azimuth * l->dt, a->h_max, &lo, &hi);
-  if (p->use && L > 0) {
+  p->use = azimuth_cone(t, a->sector_w[i], a0, t->rate_azimuth * l->dt, a->h_max, &lo, &hi);
+  /* L / U clearly below 1 - x^2/2 <= cos x, x the cone's wider side: acos(L / U)
+   * (decreasing, accurate to an ulp) exceeds x and narrows nothing; not computed. */
+  double xw = fmax(-lo, hi);
+  if (p->use && L > 0 && !(L / U < (1 - 0.5 * xw * xw) * (1 - 1e-12))) {
     /* Keep L <= U cos h, so that L along the centre is inside the magnitude facet. */
     double hl = acos(fmin(L / U, 1.0));
     double nlo = fmax(lo, -hl), nhi = fmin(hi, hl);
@@ -474,13 +481,14 @@ static void add_global(ms_alloc_bqp *q, const double *row, double b, int id) {
   int n = q->n;
   double r = row_scale(row, n);
   if (r == 0) return;
-  int m = q->m++, g = q->ng++;
+  int m = q->m++, g = q->ng++, nz = 0;
   q->blk[m] = -1, q->gix[m] = (int8_t)g;
-  q->gnz[g] = 0;
   for (int j = 0; j < n; j++) {
     q->gA[g][j] = row[j] * r;
-    if (row[j] != 0) q->gnzi[g][q->gnz[g]++] = (unsigned char)j;
+    q->gnzi[g][nz] = (unsigned char)j; /* kept only when non-zero (branch-free) */
+    nz += row[j] != 0;
   }
+  q->gnz[g] = nz;
   q->b[m] = b * r;
   q->id[m] = (int16_t)id;
 }
@@ -500,8 +508,8 @@ static int qp_build_blocks(const ms_alloc *a, const plan *pl, const double tau[3
   const ms_alloc_def *d = &a->def;
   int nu = pl->n_vars, n = nu + (phase == 2 ? 3 : 0);
   double Bs[3][V], ts[3], row[V];
-  int tb[NT];
-  memset(Bs, 0, sizeof Bs);
+  int tb[NT], any[3] = {0, 0, 0};
+  for (int r = 0; r < 3; r++) memset(Bs[r], 0, sizeof(double) * (size_t)n);
   scaled_tau(a, tau, ts);
   qp->n = n, qp->m = 0, qp->n_eq = 0, qp->nb = 0, qp->ng = 0;
   qp->f_bound = 0;
@@ -512,7 +520,7 @@ static int qp_build_blocks(const ms_alloc *a, const plan *pl, const double tau[3
     double col[2][3];
     int nc = force_columns(a, i, col);
     for (int k = 0; k < nc; k++) {
-      for (int r = 0; r < 3; r++) Bs[r][p->var + k] = col[k][r];
+      for (int r = 0; r < 3; r++) Bs[r][p->var + k] = col[k][r], any[r] |= col[k][r] != 0;
       qp->w[p->var + k] = a->w_scaled[i];
     }
     if (p->aux >= 0) qp->w[p->aux] = AUX_WEIGHT * a->w_scaled[i];
@@ -520,14 +528,12 @@ static int qp_build_blocks(const ms_alloc *a, const plan *pl, const double tau[3
   }
   if (phase == 2)
     for (int r = 0; r < 3; r++) {
-      Bs[r][nu + r] = -1;
+      Bs[r][nu + r] = -1, any[r] = 1;
       qp->w[nu + r] = d->slack_weight[r];
       add_block(qp, nu + r, -1);
     }
   for (int r = 0; r < 3; r++) {
-    int any = 0;
-    for (int j = 0; j < n; j++) any |= Bs[r][j] != 0;
-    if (!any && ts[r] != 0) return 0;
+    if (!any[r] && ts[r] != 0) return 0;
     add_global(qp, Bs[r], ts[r], -1);
   }
   qp->n_eq = qp->m;
@@ -851,12 +857,13 @@ static void qp_commands(const ms_alloc *a, const plan *pl, const ms_alloc_state 
       continue;
     }
     double ux = p->use ? x[p->var] : 0, uy = p->use ? x[p->var + 1] : 0;
-    if (hypot(ux, uy) > ZERO_THRUST) {
+    double mag = hypot(ux, uy);
+    if (mag > ZERO_THRUST) {
       /* Into the cone: the rows hold to the solver's tolerance in force, which for a
        * small thrust is a wide tolerance in angle. */
       double rel = ms_wrap_pi(atan2(uy, ux) - s->azimuth[i]);
       rel = ms_clamp(rel, p->th1 - s->azimuth[i], p->th2 - s->azimuth[i]);
-      c->thrust[i] = ms_clamp(hypot(ux, uy) * a->t_scale, p->lo, p->hi);
+      c->thrust[i] = ms_clamp(mag * a->t_scale, p->lo, p->hi);
       c->angle[i] = ms_wrap_pi(s->azimuth[i] + rel);
       continue;
     }
@@ -958,9 +965,12 @@ static void phase_solve(const ms_alloc *a, const plan *pl, int reference, int fu
 static ms_alloc_qp_status solve_qp(const ms_alloc *a, ms_alloc_state *s, const plan *pl,
                                    const double tau[3], int reference, ms_alloc_result *res,
                                    cmd *c) {
-  static const ms_alloc_qp_solution empty;
   ms_alloc_bqp qp1, qp2;
-  ms_alloc_qp_solution sol1 = empty, sol2 = empty;
+  ms_alloc_qp_solution sol1, sol2;
+  /* Read before a solve sets them: a phase whose QP was not built is not optimal. */
+  sol1.status = sol2.status = MS_ALLOC_QP_OPTIMAL;
+  sol1.n_active = sol2.n_active = 0;
+  sol1.iterations = sol2.iterations = sol1.forced = sol2.forced = 0;
   double xf[V] = {0};
   int iters = 0, forced = 0, have2 = 0, use = 0;
   res->phase = 0;
@@ -970,14 +980,14 @@ static ms_alloc_qp_status solve_qp(const ms_alloc *a, ms_alloc_state *s, const p
     s->last_phase = 0;
     return MS_ALLOC_QP_OPTIMAL;
   }
-  feasible_point(a, pl, tau, xf);
-  int full = reference && full_layout(a, pl);
+  int full = reference && full_layout(a, pl), have_xf = 0;
   /* Phase 2 starts from the last saturated answer's active set when there is one
    * (saturated stretches come back with much the same active thrust limits), else
    * from the last answer's. */
   const ms_alloc_warm *warm2 = s->warm_sat.n > 0 ? &s->warm_sat : &s->warm;
   if (s->last_phase == 2) {
     qp_build_blocks(a, pl, tau, 2, &qp2);
+    feasible_point(a, pl, tau, xf), have_xf = 1; /* phase 1 has no use for it */
     phase_solve(a, pl, reference, full, 2, &qp2, warm2, xf, &sol2);
     iters += sol2.iterations, forced += sol2.forced, have2 = 1;
     if (sol2.status == MS_ALLOC_QP_OPTIMAL) {
@@ -1002,11 +1012,14 @@ static ms_alloc_qp_status solve_qp(const ms_alloc *a, ms_alloc_state *s, const p
         save_warm(&qp1, &sol1, &w1);
         warm2 = &w1;
       }
+      feasible_point(a, pl, tau, xf), have_xf = 1;
       phase_solve(a, pl, reference, full, 2, &qp2, warm2, xf, &sol2);
       iters += sol2.iterations, forced += sol2.forced;
     }
-    if (sol2.status != MS_ALLOC_QP_OPTIMAL && sol2.status != MS_ALLOC_QP_MAX_ITER)
+    if (sol2.status != MS_ALLOC_QP_OPTIMAL && sol2.status != MS_ALLOC_QP_MAX_ITER) {
+      if (!have_xf) feasible_point(a, pl, tau, xf);
       memcpy(sol2.x, xf, sizeof xf);
+    }
     use = 2;
   }
   const ms_alloc_bqp *qp = use == 1 ? &qp1 : &qp2;

@@ -137,6 +137,8 @@ typedef struct ms_alloc {
   double cos_a[MS_ALLOC_MAX_THRUSTERS];    /* tunnel/fixed direction */
   double sin_a[MS_ALLOC_MAX_THRUSTERS];
   double h_max;                            /* cone half-width cap pi/N [rad] */
+  /* Width of each forbidden sector, swept clockwise from its `from` [rad]. */
+  double sector_w[MS_ALLOC_MAX_THRUSTERS][MS_ALLOC_MAX_SECTORS];
   /* Solver factors with every thruster in use (phase 1 exact, phase 2 slack): the
    * usual case starts from them instead of factorising each call. ok = 0: none. */
   int start_ok[2];

@@ -259,12 +259,15 @@ static void local_multipliers(const bw *w, int i, const double t[2], double *out
 static double directions(bw *w, int p, double *aa) {
   const ms_alloc_bqp *qp = w->qp;
   int kg = w->kg;
-  double rg[NG], y[NB][2];
+  double rg[NG], y[NB][2], ab[NB][2];
   int touch[NB];
   for (int g = 0; g < kg; g++) rg[g] = 0;
   *aa = 0;
-  for (int i = 0; i < qp->nb; i++) {
-    double a[2];
+  /* A local row touches its own block only. */
+  int i0 = qp->blk[p] >= 0 ? qp->blk[p] : 0, i1 = qp->blk[p] >= 0 ? i0 + 1 : qp->nb;
+  for (int i = 0; i < qp->nb; i++) touch[i] = 0;
+  for (int i = i0; i < i1; i++) {
+    double *a = ab[i];
     const blk *B = &w->b[i];
     touch[i] = row_on_block(qp, p, i, a);
     if (!touch[i]) continue;
@@ -283,7 +286,7 @@ static double directions(bw *w, int p, double *aa) {
     double zi[2] = {0, 0}, t[2] = {0, 0}, a[2] = {0, 0};
     if (touch[i]) {
       zi[0] = y[i][0], zi[1] = y[i][1];
-      row_on_block(qp, p, i, a);
+      a[0] = ab[i][0], a[1] = ab[i][1];
       t[0] = a[0], t[1] = a[1];
     }
     if (B->k < qp->bn[i])
@@ -606,6 +609,7 @@ void ms_alloc_bqp_solve(const ms_alloc_bqp *qp, const ms_alloc_warm *warm, int m
       sol->status = MS_ALLOC_QP_NOT_PD;
       sol->iterations = 0, sol->forced = 0;
       memset(sol->x, 0, sizeof sol->x);
+      memset(sol->lambda, 0, sizeof sol->lambda);
       sol->n_active = 0;
       return;
     }

@@ -302,6 +302,7 @@ void ms_alloc_qp_solve(const ms_alloc_qp *qp, const ms_alloc_warm *warm, int max
     sol->status = MS_ALLOC_QP_NOT_PD;
     sol->forced = 0;
     memset(sol->x, 0, sizeof sol->x);
+    memset(sol->lambda, 0, sizeof sol->lambda);
     sol->n_active = 0;
     return;
   }
