@@ -1,11 +1,15 @@
 /* mobshift check: validates configuration files against the schema of their `kind:`,
  * and prints schemas as documentation. */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <mobshift/config.h>
 #include <mobshift/dp.h>
+#include <mobshift/eval.h>
 #include <mobshift/mob.h>
 #include <mobshift/mobile_base.h>
 #include <mobshift/shift_mob.h>
@@ -25,13 +29,19 @@ static void check_usage(FILE *out) {
           "DP system, a MOB built whole). A scenario given beside a module, a DP system or\n"
           "a MOB is also checked against it, as `run` would take the two together (the\n"
           "devices, modules and commands it names): one-module scenarios against module\n"
-          "and DP files, MOB scenarios against MOB files.\n\n"
+          "and DP files, MOB scenarios against MOB files.\n"
+          "What a file refers to is checked too, with the referring key's FILE:LINE:COL:\n"
+          "a module's hull data (it exists and reads) and DP system, a DP system's\n"
+          "controller plug-in or SHIFT program, a MOB's module, DP system and supervisor,\n"
+          "and a test plan's (`kind: plan`) design, scenario and environment files, each\n"
+          "checked as that file alone, then read as `plan run` reads them.\n\n"
           "options:\n"
           "  --max-errors N  errors shown per file (default %d)\n"
           "  --schema KIND   print the schema of KIND as Markdown documentation\n"
           "  --list          list the known kinds\n"
           "  -h, --help      this help\n\n"
-          "exit status: 0 all files valid, 1 a file has errors, 2 usage error\n",
+          "Every option also as --opt=value.\n"
+          "exit status: 0 all files valid; 1 a file has errors; 2 usage error.\n",
           MS_DIAGS_DEFAULT_LIMIT);
 }
 
@@ -43,6 +53,43 @@ static void kinds_list(char *buf, size_t n) {
     if (w < 0) break;
     k += (size_t)w;
   }
+  if (k + 1 < n) snprintf(buf + k, n - k, ", plan"); /* read by the evaluation toolbox */
+}
+
+/* ------------------------------------------------------------ references -- */
+
+/* Why path cannot be read as a file (what: "a YAML file"), into why; 0 when it can. The
+ * words are the readers' (ms_yaml_doc_open_file), so a message reads the same wherever
+ * the file is refused. */
+static int unreadable(const char *path, const char *what, char *why, size_t n) {
+  struct stat st;
+  const char *is = NULL;
+  if (stat(path, &st) != 0) return snprintf(why, n, "cannot open: %s", strerror(errno)), 1;
+  if (S_ISDIR(st.st_mode)) is = "a directory";
+  else if (S_ISFIFO(st.st_mode)) is = "a FIFO (named pipe)";
+  else if (S_ISCHR(st.st_mode)) is = "a character device";
+  else if (!S_ISREG(st.st_mode)) is = "not a regular file";
+  if (is) return snprintf(why, n, "is %s, expected %s", is, what), 1;
+  if (access(path, R_OK) != 0) return snprintf(why, n, "cannot open: %s", strerror(errno)), 1;
+  return 0;
+}
+
+/* The file that key (a path from the root: "dp", "designs[1].file") of file names must
+ * exist and read: else a diagnostic at the key's value, "FILE:LINE:COL: key: TARGET:
+ * cannot open: why", and 1. The readers resolve target against file already. */
+static int check_reference(ms_diags *d, const char *file, const char *key, const char *target,
+                           const char *what) {
+  char why[256];
+  if (!unreadable(target, what, why, sizeof why)) return 0;
+  ms_yaml_doc *doc = NULL;
+  int line = 0, col = 0;
+  if (ms_yaml_doc_open_file(&doc, file, NULL, NULL) == MS_OK) {
+    const ms_yaml_node *n = ms_yaml_node_get(ms_yaml_doc_root(doc), key);
+    if (n) line = ms_yaml_node_line(n), col = ms_yaml_node_col(n);
+  }
+  ms_yaml_doc_close(doc);
+  ms_diags_add(d, MS_ERR_SCHEMA, file, line, col, "%s: %s: %s", key, target, why);
+  return 1;
 }
 
 /* The DP system compiled as `mobshift run` compiles it (its default step, a calm sea
@@ -110,7 +157,7 @@ static int check_module_dp(const ms_mob_module_def *md, const ms_scenario_def *s
   ms_dp_def *dp = malloc(sizeof *dp);
   if (!dp) return ms_diags_add(d, MS_ERR_NOMEM, md->source, 0, 0, "out of memory"), 1;
   *dp = ms_dp_def_default();
-  int bad = ms_dp_read(md->dp, dp, d, &err) != MS_OK;
+  int bad = check_reference(d, md->source, "dp", md->dp, "a YAML file") || ms_dp_read(md->dp, dp, d, &err) != MS_OK;
   if (!bad) bad = compile_dp(md, dp, scen, d);
   free(dp);
   return bad;
@@ -137,14 +184,18 @@ static int check_mob(const char *path, const ms_scenario_def *scen, ms_diags *d)
   *mb = ms_mb_def_default(), *md = ms_mob_module_def_default(), *dp = ms_dp_def_default();
   *sc = scen ? *scen : ms_scenario_def_default();
   ms_mob_env_def ed = ms_mob_env_def_default();
-  if (ms_mb_read(path, mb, d, &err) != MS_OK || ms_mob_module_read(mb->module, md, d, &err) != MS_OK)
+  if (ms_mb_read(path, mb, d, &err) != MS_OK || check_reference(d, path, "module", mb->module, "a YAML file") ||
+      (mb->supervisor[0] && check_reference(d, path, "supervisor", mb->supervisor, "a SHIFT file")) ||
+      ms_mob_module_read(mb->module, md, d, &err) != MS_OK)
     goto done;
   const char *dp_path = mb->dp[0] ? mb->dp : md->dp;
   if (!dp_path[0]) {
     ms_diags_add(d, MS_ERR_SCHEMA, path, 0, 0, "no DP system: neither the MOB file nor its module has a `dp` key");
     goto done;
   }
-  if (ms_dp_read(dp_path, dp, d, &err) != MS_OK) goto done;
+  if (check_reference(d, mb->dp[0] ? path : md->source, "dp", dp_path, "a YAML file") ||
+      ms_dp_read(dp_path, dp, d, &err) != MS_OK)
+    goto done;
   if (ms_mob_module_create(md, &mod, &err) != MS_OK || ms_mob_env_create(&ed, &env, &err) != MS_OK ||
       ms_shift_mb_system_create(mb, mod, env, dp, sc, 0.5, &sys, &err) != MS_OK) {
     ms_diags_add(d, err.status, NULL, -1, 0, "%s", err.message);
@@ -214,8 +265,75 @@ static int check_semantics(const char *path, const ms_cli_schema *row, ms_diags 
   return bad;
 }
 
-/* Checks one file; returns 0 if valid, 1 otherwise. Diagnostics go to stderr. */
-static int check_file(const char *path, int max_errors) {
+static int check_file(const char *path, int max_errors, int quiet_ok);
+
+/* A file a plan names, at key (designs[0].file, ...): it must exist (the plan's reader
+ * said so already) and pass its own checks, said above; else a diagnostic at the key
+ * that points at them. A file named twice is checked once. Returns 1 on an error. */
+static int check_plan_file(ms_diags *d, const char *plan, const char *key, const char *file,
+                           char (*seen)[512], int *n_seen, int max_errors) {
+  if (!file[0]) return 0; /* a scenario "": station keeping at the origin */
+  for (int i = 0; i < *n_seen; i++)
+    if (!strcmp(seen[i], file)) return 0;
+  snprintf(seen[(*n_seen)++], 512, "%s", file);
+  if (check_reference(d, plan, key, file, "a YAML file")) return 1;
+  if (!check_file(file, max_errors, 1)) return 0;
+  ms_yaml_doc *doc = NULL;
+  int line = 0, col = 0;
+  if (ms_yaml_doc_open_file(&doc, plan, NULL, NULL) == MS_OK) {
+    const ms_yaml_node *n = ms_yaml_node_get(ms_yaml_doc_root(doc), key);
+    if (n) line = ms_yaml_node_line(n), col = ms_yaml_node_col(n);
+  }
+  ms_yaml_doc_close(doc);
+  ms_diags_add(d, MS_ERR_SCHEMA, plan, line, col, "%s: %s has errors (above)", key, file);
+  return 1;
+}
+
+/* A test plan: its own checks (names, kinds of the files, overrides, grids), then every
+ * file it names checked as that file alone, then every file read as the runner reads it
+ * (the overrides applied), as `mobshift plan run` would before its first case. */
+static int check_plan(const char *path, ms_diags *d, int max_errors) {
+  ms_eval_plan *plan = NULL;
+  ms_error err;
+  ms_error_clear(&err);
+  if (ms_eval_plan_load(path, &plan, d, &err) != MS_OK) {
+    if (d->count == 0) ms_diags_add(d, err.status, NULL, -1, 0, "%s", err.message);
+    return 1;
+  }
+  const ms_eval_plan_def *def = ms_eval_plan_def_of(plan);
+  enum { MAX_FILES = 2 * MS_EVAL_MAX_DESIGNS + MS_EVAL_MAX_SCENARIOS + MS_EVAL_MAX_ENVIRONMENTS };
+  char(*seen)[512] = calloc(MAX_FILES, sizeof *seen);
+  int n_seen = 0, bad = 0;
+  char key[64];
+  for (int i = 0; seen && i < def->n_designs; i++) {
+    snprintf(key, sizeof key, "designs[%d].file", i);
+    bad |= check_plan_file(d, path, key, def->designs[i].file, seen, &n_seen, max_errors);
+    snprintf(key, sizeof key, "designs[%d].dp", i);
+    bad |= check_plan_file(d, path, key, def->designs[i].dp, seen, &n_seen, max_errors);
+  }
+  for (int i = 0; seen && i < def->n_scenarios; i++) {
+    snprintf(key, sizeof key, "scenarios[%d].file", i);
+    bad |= check_plan_file(d, path, key, def->scenarios[i].file, seen, &n_seen, max_errors);
+  }
+  for (int i = 0; seen && i < def->n_environments; i++) {
+    snprintf(key, sizeof key, "environments[%d].file", i);
+    bad |= check_plan_file(d, path, key, def->environments[i].file, seen, &n_seen, max_errors);
+  }
+  if (!seen) bad = 1, ms_diags_add(d, MS_ERR_NOMEM, path, 0, 0, "out of memory");
+  free(seen);
+  ms_eval_runner *runner = NULL;
+  if (!bad && ms_eval_runner_create(plan, &runner, &err) != MS_OK) {
+    ms_diags_add(d, err.status, NULL, -1, 0, "%s", err.message);
+    bad = 1;
+  }
+  ms_eval_runner_free(runner);
+  ms_eval_plan_free(plan);
+  return bad;
+}
+
+/* Checks one file; returns 0 if valid, 1 otherwise. Diagnostics go to stderr, "FILE: ok"
+ * to stdout unless quiet_ok. */
+static int check_file(const char *path, int max_errors, int quiet_ok) {
   ms_diags d;
   ms_diags_init(&d, max_errors);
   ms_yaml_doc *doc = NULL;
@@ -238,6 +356,10 @@ static int check_file(const char *path, int max_errors) {
                  "missing top-level key 'kind' (one of %s)", kinds);
     goto done;
   }
+  if (kind && !strcmp(kind, "plan")) {
+    bad = check_plan(path, &d, max_errors);
+    goto done;
+  }
   const ms_cli_schema *row = ms_cli_schema_find(kind);
   if (!row) {
     ms_diags_add(&d, MS_ERR_SCHEMA, path, ms_yaml_node_line(kn), ms_yaml_node_col(kn),
@@ -258,7 +380,7 @@ done:
   if (bad) {
     ms_diags_print(&d, stderr);
     fprintf(stderr, "%s: %d error%s\n", path, d.total, d.total == 1 ? "" : "s");
-  } else {
+  } else if (!quiet_ok) {
     printf("%s: ok\n", path);
   }
   ms_diags_free(&d);
@@ -332,84 +454,68 @@ static int cross_check(char **files, int n, int max_errors) {
   return bad;
 }
 
+enum { CHECK_LIST, CHECK_SCHEMA, CHECK_MAX_ERRORS };
+
+static const ms_cli_opt check_opts[] = {{"--list", NULL, 0, CHECK_LIST},
+                                        {"--schema", NULL, 1, CHECK_SCHEMA},
+                                        {"--max-errors", NULL, 1, CHECK_MAX_ERRORS},
+                                        {NULL, NULL, 0, 0}};
+
+static int print_list(void) {
+  for (int k = 0; k < ms_cli_n_schemas; k++)
+    printf("%-14s %s\n", ms_cli_schemas[k].kind, ms_cli_schemas[k].description);
+  printf("%-14s %s\n", "plan",
+         "a test plan: designs x scenarios x environments x replications (docs/eval.md)");
+  return 0;
+}
+
+static int print_schema(const char *kind) {
+  const ms_cli_schema *row = ms_cli_schema_find(kind);
+  if (!row) {
+    char kinds[512];
+    kinds_list(kinds, sizeof kinds);
+    return ms_cli_usage_error("check", "unknown kind '%s' (one of %s; plan: docs/eval.md)",
+                              kind, kinds);
+  }
+  char *doc = ms_config_schema_doc(row->schema);
+  if (!doc) return fprintf(stderr, "mobshift check: out of memory\n"), 1;
+  fputs(doc, stdout);
+  free(doc);
+  return 0;
+}
+
 int ms_cmd_check(int argc, char **argv) {
-  int max_errors = MS_DIAGS_DEFAULT_LIMIT;
+  long max_errors = MS_DIAGS_DEFAULT_LIMIT;
   int n_files = 0;
   char **files = calloc((size_t)(argc > 0 ? argc : 1), sizeof *files);
   if (!files) {
     fprintf(stderr, "mobshift check: out of memory\n");
     return 1;
   }
-  int status = 0;
-  for (int i = 1; i < argc; i++) {
-    const char *a = argv[i];
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-      check_usage(stdout);
-      free(files);
-      return 0;
+  int status = -1;
+  ms_cli_args a;
+  ms_cli_args_init(&a, "check", argc, argv, check_opts);
+  for (int id; status < 0 && (id = ms_cli_args_next(&a)) != MS_CLI_ARG_END;) {
+    switch (id) {
+      case MS_CLI_ARG_HELP: check_usage(stdout), status = 0; break;
+      case MS_CLI_ARG_ERROR: status = 2; break;
+      case MS_CLI_ARG_POSITIONAL: files[n_files++] = (char *)a.value; break;
+      case CHECK_LIST: status = print_list(); break;
+      case CHECK_SCHEMA: status = print_schema(a.value); break;
+      case CHECK_MAX_ERRORS:
+        if (!ms_cli_parse_long("check", a.opt, a.value, 1, 100000, &max_errors)) status = 2;
+        break;
     }
-    if (!strcmp(a, "--list")) {
-      for (int k = 0; k < ms_cli_n_schemas; k++)
-        printf("%-14s %s\n", ms_cli_schemas[k].kind, ms_cli_schemas[k].description);
-      free(files);
-      return 0;
-    }
-    if (!strcmp(a, "--schema")) {
-      if (i + 1 >= argc) {
-        fprintf(stderr, "mobshift check: --schema needs a KIND\n");
-        free(files);
-        return 2;
-      }
-      const ms_cli_schema *row = ms_cli_schema_find(argv[i + 1]);
-      if (!row) {
-        char kinds[512];
-        kinds_list(kinds, sizeof kinds);
-        fprintf(stderr, "mobshift check: unknown kind '%s' (one of %s)\n", argv[i + 1], kinds);
-        free(files);
-        return 2;
-      }
-      char *doc = ms_config_schema_doc(row->schema);
-      if (!doc) {
-        fprintf(stderr, "mobshift check: out of memory\n");
-        free(files);
-        return 1;
-      }
-      fputs(doc, stdout);
-      free(doc);
-      free(files);
-      return 0;
-    }
-    if (!strcmp(a, "--max-errors")) {
-      char *end = NULL;
-      long v = i + 1 < argc ? strtol(argv[i + 1], &end, 10) : 0;
-      if (i + 1 >= argc || !end || *end || v < 1 || v > 100000) {
-        fprintf(stderr, "mobshift check: --max-errors needs a positive integer\n");
-        free(files);
-        return 2;
-      }
-      max_errors = (int)v;
-      i++;
-      continue;
-    }
-    if (!strcmp(a, "--")) {
-      for (int k = i + 1; k < argc; k++) files[n_files++] = argv[k];
-      break;
-    }
-    if (a[0] == '-' && a[1]) {
-      fprintf(stderr, "mobshift check: unknown option '%s' (see mobshift check --help)\n", a);
-      free(files);
-      return 2;
-    }
-    files[n_files++] = argv[i];
   }
-  if (n_files == 0) {
-    check_usage(stderr);
+  if (status < 0 && n_files == 0) check_usage(stderr), status = 2;
+  if (status >= 0) {
     free(files);
-    return 2;
+    return status;
   }
+  status = 0;
   for (int i = 0; i < n_files; i++)
-    if (check_file(files[i], max_errors)) status = 1;
-  if (status == 0 && cross_check(files, n_files, max_errors)) status = 1;
+    if (check_file(files[i], (int)max_errors, 0)) status = 1;
+  if (status == 0 && cross_check(files, n_files, (int)max_errors)) status = 1;
   free(files);
   return status;
 }
