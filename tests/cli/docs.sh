@@ -44,7 +44,7 @@ def error(path, lineno, msg):
 
 # --- repository paths: the folders of the source tree
 roots = ("models", "docs", "examples", "tests", "src", "include", "apps", "bench",
-         "scripts", "python", "cmake", "share")
+         "scripts", "python", "cmake")  # (share/..., lib/...: installed paths)
 path_re = re.compile(r"(?<![\w./-])((?:%s)/[\w./*<>{}+-]*)" % "|".join(roots))
 
 def check_path(path, lineno, p):
