@@ -24,8 +24,13 @@ set(ms_link_deps PkgConfig::FYAML PkgConfig::SQLITE ${MATH_LIB} ${CMAKE_DL_LIBS}
 add_library(mobshift_shared SHARED ${ms_objects})
 add_dependencies(mobshift_shared mobshift_exports)
 target_link_libraries(mobshift_shared PRIVATE ${ms_link_deps})
-target_link_options(mobshift_shared PRIVATE "LINKER:--version-script=${ms_version_script}"
-                    "LINKER:--no-undefined")
+target_link_options(mobshift_shared PRIVATE "LINKER:--version-script=${ms_version_script}")
+# Every symbol resolved at link time: a library the layers need and the link forgot is
+# an error here, not in a user's program. Not in sanitizer builds: clang leaves the
+# sanitizer runtime to the executable.
+if(NOT MS_SANITIZE AND NOT MS_FUZZ)
+  target_link_options(mobshift_shared PRIVATE "LINKER:--no-undefined")
+endif()
 set_target_properties(mobshift_shared PROPERTIES
   OUTPUT_NAME mobshift
   VERSION ${PROJECT_VERSION}
