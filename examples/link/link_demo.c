@@ -39,8 +39,10 @@ static int read_files(const char *module, const char *env, ms_mob_module_def *md
   int ok = ms_mob_module_read(module, md, &diags, &err) == MS_OK &&
            ms_mob_env_read(env, ed, &diags, &err) == MS_OK;
   if (!ok) {
-    if (diags.count) ms_diags_print(&diags, stderr);
-    else fprintf(stderr, "link_demo: %s\n", err.message);
+    if (diags.count)
+      ms_diags_print(&diags, stderr);
+    else
+      fprintf(stderr, "link_demo: %s\n", err.message);
   }
   ms_diags_free(&diags);
   return ok;
@@ -89,7 +91,8 @@ int main(int argc, char **argv) {
   if (ok && ms_mob_system_output(d.sys, d.w, d.c, &o) == MS_OK)
     printf("t[s],x[m],y[m],psi[rad]\n%.10g,%.10g,%.10g,%.10g\n", o.t, o.eta[0], o.eta[1],
            o.eta[2]);
-  else ok = 0;
+  else
+    ok = 0;
   demo_free(&d);
   return ok ? 0 : 1;
 }
