@@ -128,6 +128,8 @@ typedef struct ms_plot_def {
   const char *format;  /* "svg" or "png" */
   double warmup;       /* [s] the ranges file's statistics start here */
   double watch[2];     /* watch circles [m], default 3 and 5 */
+  long max_points;     /* a line draws every k-th row, at most this many (default 5000);
+                          the statistics of ranges.csv read every row */
   const ms_run_event *events;
   int n_events;
 } ms_plot_def;

@@ -17,6 +17,7 @@ ms_plot_def ms_plot_def_default(void) {
   d.out_dir = ".";
   d.format = "svg";
   d.watch[0] = 3.0, d.watch[1] = 5.0;
+  d.max_points = 5000;
   return d;
 }
 
@@ -24,7 +25,14 @@ typedef struct fig_ctx {
   const ms_plot_def *def;
   ms_report_text *t, *names;
   ms_plot_columns *used; /* the columns of the table being drawn that the script reads */
+  long step;             /* rows drawn: every step-th */
 } fig_ctx;
+
+/* Every k-th row drawn so that a line has at most max_points points. */
+static long draw_step(const ms_plot_def *def, long rows) {
+  long max = def->max_points > 1 ? def->max_points : 1;
+  return rows > max ? (rows + max - 1) / max : 1;
+}
 
 /* The data file's column number (from 1) of the table's column col: its place among the
  * columns used so far, added at the end when new (the time is always the first). */
@@ -86,18 +94,19 @@ static void mode_key(fig_ctx *c) {
     }
 }
 
-/* The data file's reference with the header skipped. */
-static void data(fig_ctx *c, const char *csv) {
+/* The data file's reference with the header skipped; draw: every step-th row only (the
+ * statistics read every row). */
+static void data(fig_ctx *c, const char *csv, int draw) {
   ms_report_text_printf(c->t, "'");
   gp_str(c->t, csv);
-  ms_report_text_printf(c->t, "' every ::1");
+  ms_report_text_printf(c->t, "' every %ld::1", draw ? c->step : 1L);
 }
 
 /* gnuplot's stats of column col (scaled) after the warm-up into ranges.csv. */
 static void range(fig_ctx *c, const char *fig, const char *csv, int col, const char *label,
                   double scale) {
   ms_report_text_printf(c->t, "stats ");
-  data(c, csv);
+  data(c, csv, 0);
   ms_report_text_printf(c->t,
                         " using (column(1) >= %.10g ? column(%d) * %.10g : NaN) nooutput\n"
                         "print sprintf('%s,%s,%%.10g,%%.10g', STATS_min, STATS_max)\n",
@@ -108,7 +117,7 @@ static void range(fig_ctx *c, const char *fig, const char *csv, int col, const c
 static void series(fig_ctx *c, const char *csv, int col, double scale, int lt,
                    const char *title, int first) {
   ms_report_text_printf(c->t, "%s", first ? "plot " : ", ");
-  data(c, csv);
+  data(c, csv, 1);
   ms_report_text_printf(c->t, " using 1:(column(%d) * %.10g) with lines lt %d title '",
                         slot(c, col), scale, lt);
   gp_text(c->t, title);
@@ -166,7 +175,7 @@ static void footprint_figure(fig_ctx *c, const ms_plot_module *m, const char *p)
                         "set xlabel 'east error [m]'\nset ylabel 'north error [m]'\n"
                         "set size ratio -1\nset parametric\nset trange [0:2*pi]\n"
                         "plot ");
-  data(c, m->csv);
+  data(c, m->csv, 1);
   ms_report_text_printf(c->t, " using %d:%d with lines lt 1 title 'trace'", slot(c, ce),
                         slot(c, cn));
   for (int k = 0; k < 2; k++)
@@ -290,6 +299,7 @@ static void bridge_figure(fig_ctx *c, ms_plot_bridge *b) {
   const ms_run_table *T = b->table;
   b->used.n = 0;
   c->used = &b->used;
+  c->step = draw_step(c->def, T->n_rows);
   slot(c, 0);
   struct {
     const char *col, *label;
@@ -349,6 +359,7 @@ static void setup(fig_ctx *c) {
 static void module_figures(fig_ctx *c, ms_plot_module *m) {
   m->used.n = 0;
   c->used = &m->used;
+  c->step = draw_step(c->def, m->table->n_rows);
   slot(c, 0);
   char p[80];
   snprintf(p, sizeof p, "%s%s", m->name, m->name[0] ? "_" : "");
@@ -372,7 +383,7 @@ ms_status ms_plot_script(const ms_plot_def *def, ms_plot_module *mods, int n_mod
                          ms_report_text *names, ms_error *err) {
   if (strcmp(def->format, "svg") && strcmp(def->format, "png"))
     return ms_error_set(err, MS_ERR_ARG, "plot: format '%s' (svg or png)", def->format);
-  fig_ctx c = {def, script, names, NULL};
+  fig_ctx c = {def, script, names, NULL, 1};
   setup(&c);
   for (int i = 0; i < n_mods; i++) module_figures(&c, &mods[i]);
   for (int j = 0; j < n_bridges; j++) bridge_figure(&c, &bridges[j]);

@@ -153,8 +153,8 @@ static void events_json(ms_report_text *t, const ms_view_def *d) {
   for (int i = 0; i < d->n_events; i++) {
     const ms_run_event *e = &d->events[i];
     char text[256];
-    snprintf(text, sizeof text, "%s %s: %s \xe2\x86\x92 %s", e->type, e->name[0] ? e->name : "",
-             e->from, e->to);
+    snprintf(text, sizeof text, "%s%s%s: %s \xe2\x86\x92 %s", e->type, e->name[0] ? " " : "",
+             e->name, e->from, e->to);
     ms_report_text_printf(t, "%s{\"t\":%.10g,\"failure\":%s,\"text\":", i ? "," : "", e->t,
                           is_failure(e) ? "true" : "false");
     json_str(t, text);
