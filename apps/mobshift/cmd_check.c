@@ -471,11 +471,13 @@ static int print_list(void) {
 
 static int print_schema(const char *kind) {
   const ms_cli_schema *row = ms_cli_schema_find(kind);
+  if (!row && !strcmp(kind, "plan"))
+    return ms_cli_usage_error("check", "--schema plan: a plan's keys are in docs/eval.md "
+                                       "(check reads plans, it has no schema to print)");
   if (!row) {
     char kinds[512];
     kinds_list(kinds, sizeof kinds);
-    return ms_cli_usage_error("check", "unknown kind '%s' (one of %s; plan: docs/eval.md)",
-                              kind, kinds);
+    return ms_cli_usage_error("check", "unknown kind '%s' (one of %s)", kind, kinds);
   }
   char *doc = ms_config_schema_doc(row->schema);
   if (!doc) return fprintf(stderr, "mobshift check: out of memory\n"), 1;
