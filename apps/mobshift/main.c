@@ -72,6 +72,8 @@ static void usage(FILE *out) {
     fprintf(out, "  %-12s %s\n", commands[i].name, commands[i].summary);
   fprintf(out,
           "\nmobshift --version prints the version.\n\n"
+          "options of every command: --opt value or --opt=value; times as durations (90,\n"
+          "90s, 10min, 1h30min, 500ms); '-' is standard output where a file is written.\n\n"
           "exit status of every command: 0 ok; 1 a bad file, a failed run or a write error\n"
           "(the file named, standard output included); 2 a usage error; 128+N a run stopped\n"
           "by signal N (SIGHUP 129, SIGINT 130, SIGTERM 143) at a step boundary, its files\n"
