@@ -8,8 +8,10 @@
  * without slack. A failure group (a thruster or a bus out) is applied as the DP run
  * applies it: the thrusters it names unavailable, a bus's power 0.
  *
- * The time-domain check (Level 3: bisection over the table by simulation with a
- * position criterion) is not here (docs/capability.md).
+ * Level 3 style (ms_cap_module_td below): the same table and failure groups, each row
+ * held or not by a time-domain simulation of the module on its whole DP system (the
+ * observer, controller, allocator, thruster and power dynamics, gusts, first- and
+ * second-order waves) against a position criterion; the rows are searched by bisection.
  *
  * Model and data: everything here is a pure function of its inputs; nothing is kept
  * between calls. Directions follow the wind file convention: the direction the
@@ -122,6 +124,60 @@ ms_status ms_cap_highest_row(const struct ms_alloc *alloc, const struct ms_alloc
  * thruster or bus of dp, a bad definition or a failure that leaves no thruster. */
 ms_status ms_cap_module(const ms_mob_module *mod, const ms_dp_def *dp, const ms_cap_def *def,
                         ms_cap_result *out, ms_error *err);
+
+/* ------------------------------------------------------------ Level 3 -- */
+
+/* The time-domain check of one row. The module starts at rest at the origin, heading 0,
+ * on station keeping; the environment comes from the direction (wind from it with
+ * gusts, waves long-crested travelling away from it, current flowing away from it),
+ * ramped up over `ramp`; the failure group (thr: stopped, bus: blackout) acts from
+ * t = 0. The row holds when, from `warmup` to `duration`, the true LF position stays
+ * within radial_limit of the set point and the heading within heading_limit_deg, and
+ * the run neither fails nor diverges. */
+typedef struct ms_cap_td_def {
+  double duration;          /* simulated time of each run [s] */
+  double warmup;            /* the criterion starts here [s], < duration */
+  double ramp;              /* the environment ramps up over this [s], <= warmup */
+  double dt;                /* integration and control step [s] */
+  double radial_limit;      /* [m], > 0 */
+  double heading_limit_deg; /* [deg], > 0 */
+  int seed;                 /* of the waves and gusts (every run the same) */
+  int wave_frequencies;     /* components of the long-crested sea [-] */
+} ms_cap_td_def;
+
+/* 40 min runs, warm-up 10 min, ramp 5 min, dt 0.5 s, 10 m and 2 deg, seed 1,
+ * 60 wave frequencies. */
+ms_cap_td_def ms_cap_td_def_default(void);
+
+/* One direction's Level 3 answer (the fields of ms_cap_point from highest_row on are
+ * those of the row found; utilisation and tau_env are not filled). */
+typedef struct ms_cap_td_point {
+  ms_cap_point row;
+  double max_radial;      /* at the row found: largest radial error after the warm-up [m] */
+  double max_heading_deg; /* and largest |heading error| [deg] */
+  int runs;               /* simulations the bisection made for this direction */
+} ms_cap_td_point;
+
+typedef struct ms_cap_td_result {
+  int n; /* MS_CAP_DIRECTIONS */
+  ms_cap_td_point points[MS_CAP_DIRECTIONS];
+  int n_rows;
+  long steps; /* integration steps simulated in all */
+} ms_cap_td_result;
+
+/* Called after each direction (progress), with the directions done and the total; a
+ * non-zero return stops the search (MS_ERR_CALLBACK). May be NULL. */
+typedef int (*ms_cap_td_progress)(void *user, int done, int total);
+
+/* The Level 3 polar: for each direction the highest row of the table (def->rows or
+ * the DNV table) held in simulation, searched by bisection between "calm" and the
+ * last row (it takes the rows as ordered by severity: a row held above one that fails
+ * is not looked for). def gives the failure group and the wave spectrum's gamma; its
+ * allocator settings are the DP file's own here. MS_ERR_ARG for a bad definition or
+ * failure name; a run that diverges counts as not held. */
+ms_status ms_cap_module_td(const ms_mob_module *mod, const ms_dp_def *dp, const ms_cap_def *def,
+                           const ms_cap_td_def *td, ms_cap_td_progress progress, void *user,
+                           ms_cap_td_result *out, ms_error *err);
 
 #ifdef __cplusplus
 }

@@ -48,4 +48,28 @@ set -e
 test $r1 -eq 1 && grep -q "no such thruster" "$out/e1"
 test $r2 -eq 2 && grep -q "bus:NAME" "$out/e2"
 test $r3 -eq 2 && grep -q "usage" "$out/e3"
+# Level 3: short runs; the CSV gains the time-domain columns, the polar its second curve,
+# and each direction's answer is a row of the table with its runs counted
+"$bin" capability "$mod" --level 3 --duration 100s --warmup=50s --out "$out/l3" > "$out/l3.txt" 2> "$out/l3.err"
+head -1 "$out/l3/capability.csv" | grep -q ",l3_highest_row\[-\],l3_beaufort\[-\],l3_max_radial\[m\],l3_max_heading\[deg\],l3_runs\[-\]$"
+grep -q "Level 3 (time domain)" "$out/l3/capability.svg"
+grep -q "Level 3 100%" "$out/l3.err"
+/usr/bin/python3 - "$out/l3/capability.csv" <<'PY'
+import csv, sys
+rows = list(csv.reader(open(sys.argv[1])))[1:]
+assert len(rows) == 36
+for r in rows:
+    h3, b3, rad, hdg, runs = int(r[7]), int(r[8]), float(r[9]), float(r[10]), int(r[11])
+    assert -1 <= h3 <= 11 and (b3 == h3 if h3 >= 0 else b3 == -1), r  # DNV rows are Beaufort 0..11
+    assert 3 <= runs <= 4, r  # bisection over 12 rows
+    assert h3 < 0 or (0 <= rad <= 10 and 0 <= hdg <= 2), r  # the default limits
+PY
+set +e
+"$bin" capability "$mod" --duration 100s > /dev/null 2> "$out/e4"; r4=$?
+"$bin" capability "$mod" --level 2 > /dev/null 2> "$out/e5"; r5=$?
+"$bin" capability "$mod" --level 3 --duration 100s --warmup 100s > /dev/null 2> "$out/e6"; r6=$?
+set -e
+test $r4 -eq 2 && grep -q "for --level 3" "$out/e4"
+test $r5 -eq 2 && grep -q "1 or 3" "$out/e5"
+test $r6 -eq 2 && grep -q "shorter than the duration" "$out/e6"
 echo "capability.sh: ok"
