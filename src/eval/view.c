@@ -164,7 +164,8 @@ static void events_json(ms_report_text *t, const ms_view_def *d) {
 }
 
 /* One bridge: its ends (the module ahead's aft point, the module astern's fore point),
- * its mode, usable flag and connector force. */
+ * its mode, usable flag, the connector's mode (0 released, 1 connected, 2 broken:
+ * src/mob/devices/joint_types.c) and force. */
 static void bridge_json(view_ctx *c, const ms_view_def *d, const ms_view_module *mods,
                         const ms_view_bridge *b) {
   const char *fore = d->fore_point ? d->fore_point : "bridge_fore";
@@ -187,6 +188,8 @@ static void bridge_json(view_ctx *c, const ms_view_def *d, const ms_view_module 
   json_column(c, ms_run_table_col(b->table, "bridge_mode"), 1, "%.0f");
   ms_report_text_printf(c->t, ",\"usable\":");
   json_column(c, ms_run_table_col(b->table, "usable"), 1, "%.0f");
+  ms_report_text_printf(c->t, ",\"cmode\":");
+  json_column(c, ms_run_table_col(b->table, "connector_mode"), 1, "%.0f");
   ms_report_text_printf(c->t, ",\"force\":");
   json_column(c, ms_run_table_col(b->table, "connector_force"), 1, "%.4g");
   ms_report_text_printf(c->t, ",\"breaking\":%.6g}", b->breaking_load);
