@@ -65,10 +65,14 @@ static int unreadable(const char *path, const char *what, char *why, size_t n) {
   struct stat st;
   const char *is = NULL;
   if (stat(path, &st) != 0) return snprintf(why, n, "cannot open: %s", strerror(errno)), 1;
-  if (S_ISDIR(st.st_mode)) is = "a directory";
-  else if (S_ISFIFO(st.st_mode)) is = "a FIFO (named pipe)";
-  else if (S_ISCHR(st.st_mode)) is = "a character device";
-  else if (!S_ISREG(st.st_mode)) is = "not a regular file";
+  if (S_ISDIR(st.st_mode))
+    is = "a directory";
+  else if (S_ISFIFO(st.st_mode))
+    is = "a FIFO (named pipe)";
+  else if (S_ISCHR(st.st_mode))
+    is = "a character device";
+  else if (!S_ISREG(st.st_mode))
+    is = "not a regular file";
   if (is) return snprintf(why, n, "is %s, expected %s", is, what), 1;
   if (access(path, R_OK) != 0) return snprintf(why, n, "cannot open: %s", strerror(errno)), 1;
   return 0;
@@ -157,7 +161,8 @@ static int check_module_dp(const ms_mob_module_def *md, const ms_scenario_def *s
   ms_dp_def *dp = malloc(sizeof *dp);
   if (!dp) return ms_diags_add(d, MS_ERR_NOMEM, md->source, 0, 0, "out of memory"), 1;
   *dp = ms_dp_def_default();
-  int bad = check_reference(d, md->source, "dp", md->dp, "a YAML file") || ms_dp_read(md->dp, dp, d, &err) != MS_OK;
+  int bad = check_reference(d, md->source, "dp", md->dp, "a YAML file") ||
+            ms_dp_read(md->dp, dp, d, &err) != MS_OK;
   if (!bad) bad = compile_dp(md, dp, scen, d);
   free(dp);
   return bad;
@@ -184,8 +189,10 @@ static int check_mob(const char *path, const ms_scenario_def *scen, ms_diags *d)
   *mb = ms_mb_def_default(), *md = ms_mob_module_def_default(), *dp = ms_dp_def_default();
   *sc = scen ? *scen : ms_scenario_def_default();
   ms_mob_env_def ed = ms_mob_env_def_default();
-  if (ms_mb_read(path, mb, d, &err) != MS_OK || check_reference(d, path, "module", mb->module, "a YAML file") ||
-      (mb->supervisor[0] && check_reference(d, path, "supervisor", mb->supervisor, "a SHIFT file")) ||
+  if (ms_mb_read(path, mb, d, &err) != MS_OK ||
+      check_reference(d, path, "module", mb->module, "a YAML file") ||
+      (mb->supervisor[0] &&
+       check_reference(d, path, "supervisor", mb->supervisor, "a SHIFT file")) ||
       ms_mob_module_read(mb->module, md, d, &err) != MS_OK)
     goto done;
   const char *dp_path = mb->dp[0] ? mb->dp : md->dp;
@@ -301,7 +308,9 @@ static int check_plan(const char *path, ms_diags *d, int max_errors) {
     return 1;
   }
   const ms_eval_plan_def *def = ms_eval_plan_def_of(plan);
-  enum { MAX_FILES = 2 * MS_EVAL_MAX_DESIGNS + MS_EVAL_MAX_SCENARIOS + MS_EVAL_MAX_ENVIRONMENTS };
+  enum {
+    MAX_FILES = 2 * MS_EVAL_MAX_DESIGNS + MS_EVAL_MAX_SCENARIOS + MS_EVAL_MAX_ENVIRONMENTS
+  };
   char(*seen)[512] = calloc(MAX_FILES, sizeof *seen);
   int n_seen = 0, bad = 0;
   char key[64];
@@ -472,8 +481,9 @@ static int print_list(void) {
 static int print_schema(const char *kind) {
   const ms_cli_schema *row = ms_cli_schema_find(kind);
   if (!row && !strcmp(kind, "plan"))
-    return ms_cli_usage_error("check", "--schema plan: a plan's keys are in docs/eval.md "
-                                       "(check reads plans, it has no schema to print)");
+    return ms_cli_usage_error("check",
+                              "--schema plan: a plan's keys are in docs/eval.md "
+                              "(check reads plans, it has no schema to print)");
   if (!row) {
     char kinds[512];
     kinds_list(kinds, sizeof kinds);
@@ -499,11 +509,21 @@ int ms_cmd_check(int argc, char **argv) {
   ms_cli_args_init(&a, "check", argc, argv, check_opts);
   for (int id; status < 0 && (id = ms_cli_args_next(&a)) != MS_CLI_ARG_END;) {
     switch (id) {
-      case MS_CLI_ARG_HELP: check_usage(stdout), status = 0; break;
-      case MS_CLI_ARG_ERROR: status = 2; break;
-      case MS_CLI_ARG_POSITIONAL: files[n_files++] = (char *)a.value; break;
-      case CHECK_LIST: status = print_list(); break;
-      case CHECK_SCHEMA: status = print_schema(a.value); break;
+      case MS_CLI_ARG_HELP:
+        check_usage(stdout), status = 0;
+        break;
+      case MS_CLI_ARG_ERROR:
+        status = 2;
+        break;
+      case MS_CLI_ARG_POSITIONAL:
+        files[n_files++] = (char *)a.value;
+        break;
+      case CHECK_LIST:
+        status = print_list();
+        break;
+      case CHECK_SCHEMA:
+        status = print_schema(a.value);
+        break;
       case CHECK_MAX_ERRORS:
         if (!ms_cli_parse_long("check", a.opt, a.value, 1, 100000, &max_errors)) status = 2;
         break;

@@ -282,10 +282,13 @@ static void print_text(const ms_hydro *h, const char *path, const double *period
 
 enum { HY_JSON, HY_SCALE, HY_RHO, HY_G, HY_ULEN, HY_PERIOD };
 
-static const ms_cli_opt hydro_opts[] = {
-    {"--json", NULL, 0, HY_JSON}, {"--scale", NULL, 1, HY_SCALE}, {"--rho", NULL, 1, HY_RHO},
-    {"--g", NULL, 1, HY_G},       {"--ulen", NULL, 1, HY_ULEN},   {"--period", NULL, 1, HY_PERIOD},
-    {NULL, NULL, 0, 0}};
+static const ms_cli_opt hydro_opts[] = {{"--json", NULL, 0, HY_JSON},
+                                        {"--scale", NULL, 1, HY_SCALE},
+                                        {"--rho", NULL, 1, HY_RHO},
+                                        {"--g", NULL, 1, HY_G},
+                                        {"--ulen", NULL, 1, HY_ULEN},
+                                        {"--period", NULL, 1, HY_PERIOD},
+                                        {NULL, NULL, 0, 0}};
 
 typedef struct hydro_args {
   const char *path;
@@ -297,11 +300,17 @@ typedef struct hydro_args {
 /* One option into h; 0 after a message (a usage error). */
 static int hydro_option(hydro_args *h, int id, const char *opt, const char *v) {
   switch (id) {
-    case HY_JSON: h->json = 1; return 1;
-    case HY_SCALE: return parse_pos(opt, v, &h->scale);
-    case HY_RHO: return parse_pos(opt, v, &h->rho);
-    case HY_G: return parse_pos(opt, v, &h->g);
-    case HY_ULEN: return parse_pos(opt, v, &h->ulen);
+    case HY_JSON:
+      h->json = 1;
+      return 1;
+    case HY_SCALE:
+      return parse_pos(opt, v, &h->scale);
+    case HY_RHO:
+      return parse_pos(opt, v, &h->rho);
+    case HY_G:
+      return parse_pos(opt, v, &h->g);
+    case HY_ULEN:
+      return parse_pos(opt, v, &h->ulen);
     default:
       if (h->n_periods == HYDRO_CLI_MAX_PERIODS) {
         fprintf(stderr, "mobshift hydro: at most %d --period options\n", HYDRO_CLI_MAX_PERIODS);

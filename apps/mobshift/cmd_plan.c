@@ -95,11 +95,14 @@ static void plan_usage(FILE *out) {
 
 enum { PR_DB, PR_CASE, PR_SHARD, PR_JOBS, PR_WALL_LIMIT, PR_RETRY_FAILED, PR_QUIET };
 
-static const ms_cli_opt plan_run_opts[] = {
-    {"--db", NULL, 1, PR_DB},           {"--case", NULL, 1, PR_CASE},
-    {"--shard", NULL, 1, PR_SHARD},     {"-j", "--jobs", 1, PR_JOBS},
-    {"--wall-limit", NULL, 1, PR_WALL_LIMIT}, {"--retry-failed", NULL, 0, PR_RETRY_FAILED},
-    {"--quiet", NULL, 0, PR_QUIET},     {NULL, NULL, 0, 0}};
+static const ms_cli_opt plan_run_opts[] = {{"--db", NULL, 1, PR_DB},
+                                           {"--case", NULL, 1, PR_CASE},
+                                           {"--shard", NULL, 1, PR_SHARD},
+                                           {"-j", "--jobs", 1, PR_JOBS},
+                                           {"--wall-limit", NULL, 1, PR_WALL_LIMIT},
+                                           {"--retry-failed", NULL, 0, PR_RETRY_FAILED},
+                                           {"--quiet", NULL, 0, PR_QUIET},
+                                           {NULL, NULL, 0, 0}};
 
 /* A results store given to opt: an SQLite file, never standard output; 0 with a message. */
 static int store_path_ok(const char *cmd, const char *opt, const char *v) {
@@ -112,15 +115,25 @@ static int store_path_ok(const char *cmd, const char *opt, const char *v) {
 static int plan_run_option(plan_opts *o, int id, const char *opt, const char *v) {
   ms_error err;
   switch (id) {
-    case PR_DB: o->db = v; return store_path_ok("plan", opt, v);
-    case PR_CASE: o->case_id = v; return 1;
+    case PR_DB:
+      o->db = v;
+      return store_path_ok("plan", opt, v);
+    case PR_CASE:
+      o->case_id = v;
+      return 1;
     case PR_SHARD:
       if (ms_eval_shard_parse(v, &o->shard, &o->n_shards, &err) == MS_OK) return 1;
       return fprintf(stderr, "mobshift plan: %s\n", err.message), 0;
-    case PR_JOBS: return ms_cli_parse_long("plan", opt, v, 1, PLAN_MAX_WORKERS, &o->workers);
-    case PR_WALL_LIMIT: return ms_cli_parse_duration("plan", opt, v, 0, &o->wall_limit);
-    case PR_RETRY_FAILED: o->retry_failed = 1; return 1;
-    case PR_QUIET: o->quiet = 1; return 1;
+    case PR_JOBS:
+      return ms_cli_parse_long("plan", opt, v, 1, PLAN_MAX_WORKERS, &o->workers);
+    case PR_WALL_LIMIT:
+      return ms_cli_parse_duration("plan", opt, v, 0, &o->wall_limit);
+    case PR_RETRY_FAILED:
+      o->retry_failed = 1;
+      return 1;
+    case PR_QUIET:
+      o->quiet = 1;
+      return 1;
   }
   return 0;
 }
@@ -892,8 +905,10 @@ static int merge_cmd(int argc, char **argv) {
       return id == MS_CLI_ARG_HELP ? (plan_usage(stdout), 0) : 2;
     }
     if (id == 0 && !store_path_ok("plan merge", a.opt, a.value)) return free(in), 2;
-    if (id == 0) out = a.value;
-    else in[n++] = a.value;
+    if (id == 0)
+      out = a.value;
+    else
+      in[n++] = a.value;
   }
   if (!out || n < 1) {
     free(in);
@@ -962,8 +977,10 @@ static int export_row(const ms_eval_sample *x, void *user) {
 int ms_cmd_export(int argc, char **argv) {
   const char *db = NULL, *id = NULL, *out = "-";
   int csv = 0;
-  static const ms_cli_opt export_opts[] = {
-      {"--csv", NULL, 0, 0}, {"--case", NULL, 1, 1}, {"--output", "-o", 1, 2}, {NULL, NULL, 0, 0}};
+  static const ms_cli_opt export_opts[] = {{"--csv", NULL, 0, 0},
+                                           {"--case", NULL, 1, 1},
+                                           {"--output", "-o", 1, 2},
+                                           {NULL, NULL, 0, 0}};
   ms_cli_args a;
   ms_cli_args_init(&a, "export", argc, argv, export_opts);
   for (int k; (k = ms_cli_args_next(&a)) != MS_CLI_ARG_END;) {

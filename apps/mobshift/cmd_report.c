@@ -113,14 +113,21 @@ static int parse_args(int argc, char **argv, report_opts *o, int *help) {
   ms_cli_args_init(&a, "report", argc, argv, report_opts_table);
   for (int id; (id = ms_cli_args_next(&a)) != MS_CLI_ARG_END;) {
     switch (id) {
-      case MS_CLI_ARG_HELP: *help = 1; return 0;
-      case MS_CLI_ARG_ERROR: return 2;
+      case MS_CLI_ARG_HELP:
+        *help = 1;
+        return 0;
+      case MS_CLI_ARG_ERROR:
+        return 2;
       case MS_CLI_ARG_POSITIONAL:
         if (o->db) return ms_cli_usage_error("report", "one store only ('%s')", a.value);
         o->db = a.value;
         break;
-      case REP_OUTPUT: o->out = a.value; break;
-      case REP_GNUPLOT: o->gnuplot = a.value; break;
+      case REP_OUTPUT:
+        o->out = a.value;
+        break;
+      case REP_GNUPLOT:
+        o->gnuplot = a.value;
+        break;
       case REP_MAX_CASES:
         if (!ms_cli_parse_long("report", a.opt, a.value, 0, 100000, &o->max_cases)) return 2;
         break;

@@ -284,23 +284,39 @@ enum {
   RUN_QUIET
 };
 
-static const ms_cli_opt run_opts_table[] = {
-    {"--env", NULL, 1, RUN_ENV},         {"--scenario", NULL, 1, RUN_SCENARIO},
-    {"--dp", NULL, 1, RUN_DP},           {"--out", NULL, 1, RUN_OUT},
-    {"--duration", NULL, 1, RUN_DURATION}, {"--dt", NULL, 1, RUN_DT},
-    {"--warmup", NULL, 1, RUN_WARMUP},   {"--seed", NULL, 1, RUN_SEED},
-    {"--every", NULL, 1, RUN_EVERY},     {"--supervisor", NULL, 1, RUN_SUPERVISOR},
-    {"--quiet", NULL, 0, RUN_QUIET},     {NULL, NULL, 0, 0}};
+static const ms_cli_opt run_opts_table[] = {{"--env", NULL, 1, RUN_ENV},
+                                            {"--scenario", NULL, 1, RUN_SCENARIO},
+                                            {"--dp", NULL, 1, RUN_DP},
+                                            {"--out", NULL, 1, RUN_OUT},
+                                            {"--duration", NULL, 1, RUN_DURATION},
+                                            {"--dt", NULL, 1, RUN_DT},
+                                            {"--warmup", NULL, 1, RUN_WARMUP},
+                                            {"--seed", NULL, 1, RUN_SEED},
+                                            {"--every", NULL, 1, RUN_EVERY},
+                                            {"--supervisor", NULL, 1, RUN_SUPERVISOR},
+                                            {"--quiet", NULL, 0, RUN_QUIET},
+                                            {NULL, NULL, 0, 0}};
 
 /* One option's value into o; 0 after a message (a usage error). */
 static int run_option(run_opts *o, int id, const char *opt, const char *v) {
   switch (id) {
-    case RUN_ENV: o->env = v; return 1;
-    case RUN_SCENARIO: o->scenario = v; return 1;
-    case RUN_DP: o->dp = v; return 1;
-    case RUN_OUT: o->out = v; return ms_cli_out_dir_ok("run", opt, v);
-    case RUN_SUPERVISOR: o->supervisor = v; return 1;
-    case RUN_DURATION: return ms_cli_parse_duration("run", opt, v, 1, &o->duration);
+    case RUN_ENV:
+      o->env = v;
+      return 1;
+    case RUN_SCENARIO:
+      o->scenario = v;
+      return 1;
+    case RUN_DP:
+      o->dp = v;
+      return 1;
+    case RUN_OUT:
+      o->out = v;
+      return ms_cli_out_dir_ok("run", opt, v);
+    case RUN_SUPERVISOR:
+      o->supervisor = v;
+      return 1;
+    case RUN_DURATION:
+      return ms_cli_parse_duration("run", opt, v, 1, &o->duration);
     case RUN_DT:
       if (!ms_cli_parse_duration("run", opt, v, 1, &o->dt)) return 0;
       if (o->dt > 60) return fprintf(stderr, "mobshift run: --dt must be in (0, 60] s\n"), 0;
@@ -308,9 +324,13 @@ static int run_option(run_opts *o, int id, const char *opt, const char *v) {
     case RUN_WARMUP:
       o->warmup_given = 1;
       return ms_cli_parse_duration("run", opt, v, 0, &o->warmup);
-    case RUN_SEED: return ms_cli_parse_long("run", opt, v, 0, 2147483647L, &o->seed);
-    case RUN_EVERY: return ms_cli_parse_long("run", opt, v, 1, 2147483647L, &o->every);
-    case RUN_QUIET: o->quiet = 1; return 1;
+    case RUN_SEED:
+      return ms_cli_parse_long("run", opt, v, 0, 2147483647L, &o->seed);
+    case RUN_EVERY:
+      return ms_cli_parse_long("run", opt, v, 1, 2147483647L, &o->every);
+    case RUN_QUIET:
+      o->quiet = 1;
+      return 1;
   }
   return 0;
 }

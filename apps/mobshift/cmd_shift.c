@@ -56,8 +56,7 @@ static void shift_usage(FILE *out) {
           "                     make the MOB library's type Module (this module file in\n"
           "                     this environment, docs/mob.md) a native type the program\n"
           "                     can use by name: `type Module;` then links, create(Module),\n"
-          "                     x(m), psi(m), ...; the module runs with the run's --step\n"
-          );
+          "                     x(m), psi(m), ...; the module runs with the run's --step\n");
   fprintf(out,
           "  --code auto|native|bytecode\n"
           "                     how flows, guards and actions run: native translates them\n"
@@ -232,27 +231,61 @@ static void print_final(FILE *out, ms_world *w, const ms_model *m) {
 }
 
 enum {
-  SH_CHECK, SH_SUMMARY, SH_FINAL, SH_QUIET, SH_PROGRESS, SH_NO_CPP, SH_INCLUDE, SH_DEFINE,
-  SH_CPP, SH_MAX_ERRORS, SH_LIB, SH_STEP, SH_UNTIL, SH_STEPS, SH_SEED, SH_SEMANTICS,
-  SH_SWEEP, SH_TRACE, SH_MODULE, SH_ENV, SH_CODE, SH_CC, SH_EMIT_C, SH_DUMP, SH_DUMP_VARS,
+  SH_CHECK,
+  SH_SUMMARY,
+  SH_FINAL,
+  SH_QUIET,
+  SH_PROGRESS,
+  SH_NO_CPP,
+  SH_INCLUDE,
+  SH_DEFINE,
+  SH_CPP,
+  SH_MAX_ERRORS,
+  SH_LIB,
+  SH_STEP,
+  SH_UNTIL,
+  SH_STEPS,
+  SH_SEED,
+  SH_SEMANTICS,
+  SH_SWEEP,
+  SH_TRACE,
+  SH_MODULE,
+  SH_ENV,
+  SH_CODE,
+  SH_CC,
+  SH_EMIT_C,
+  SH_DUMP,
+  SH_DUMP_VARS,
   SH_DUMP_FORMAT
 };
 
-static const ms_cli_opt shift_opts[] = {
-    {"--check", NULL, 0, SH_CHECK},          {"--summary", NULL, 0, SH_SUMMARY},
-    {"--final", NULL, 0, SH_FINAL},          {"--quiet", NULL, 0, SH_QUIET},
-    {"--progress", NULL, 0, SH_PROGRESS},    {"--no-cpp", NULL, 0, SH_NO_CPP},
-    {"-I", NULL, 1, SH_INCLUDE},             {"-D", NULL, 1, SH_DEFINE},
-    {"--cpp", NULL, 1, SH_CPP},              {"--max-errors", NULL, 1, SH_MAX_ERRORS},
-    {"--lib", NULL, 1, SH_LIB},              {"--step", NULL, 1, SH_STEP},
-    {"--until", NULL, 1, SH_UNTIL},          {"--steps", NULL, 1, SH_STEPS},
-    {"--seed", NULL, 1, SH_SEED},            {"--semantics", NULL, 1, SH_SEMANTICS},
-    {"--sweep", NULL, 1, SH_SWEEP},          {"--trace", NULL, 1, SH_TRACE},
-    {"--module", NULL, 1, SH_MODULE},        {"--env", NULL, 1, SH_ENV},
-    {"--code", NULL, 1, SH_CODE},            {"--cc", NULL, 1, SH_CC},
-    {"--emit-c", NULL, 1, SH_EMIT_C},        {"--dump", NULL, 1, SH_DUMP},
-    {"--dump-vars", NULL, 1, SH_DUMP_VARS},  {"--dump-format", NULL, 1, SH_DUMP_FORMAT},
-    {NULL, NULL, 0, 0}};
+static const ms_cli_opt shift_opts[] = {{"--check", NULL, 0, SH_CHECK},
+                                        {"--summary", NULL, 0, SH_SUMMARY},
+                                        {"--final", NULL, 0, SH_FINAL},
+                                        {"--quiet", NULL, 0, SH_QUIET},
+                                        {"--progress", NULL, 0, SH_PROGRESS},
+                                        {"--no-cpp", NULL, 0, SH_NO_CPP},
+                                        {"-I", NULL, 1, SH_INCLUDE},
+                                        {"-D", NULL, 1, SH_DEFINE},
+                                        {"--cpp", NULL, 1, SH_CPP},
+                                        {"--max-errors", NULL, 1, SH_MAX_ERRORS},
+                                        {"--lib", NULL, 1, SH_LIB},
+                                        {"--step", NULL, 1, SH_STEP},
+                                        {"--until", NULL, 1, SH_UNTIL},
+                                        {"--steps", NULL, 1, SH_STEPS},
+                                        {"--seed", NULL, 1, SH_SEED},
+                                        {"--semantics", NULL, 1, SH_SEMANTICS},
+                                        {"--sweep", NULL, 1, SH_SWEEP},
+                                        {"--trace", NULL, 1, SH_TRACE},
+                                        {"--module", NULL, 1, SH_MODULE},
+                                        {"--env", NULL, 1, SH_ENV},
+                                        {"--code", NULL, 1, SH_CODE},
+                                        {"--cc", NULL, 1, SH_CC},
+                                        {"--emit-c", NULL, 1, SH_EMIT_C},
+                                        {"--dump", NULL, 1, SH_DUMP},
+                                        {"--dump-vars", NULL, 1, SH_DUMP_VARS},
+                                        {"--dump-format", NULL, 1, SH_DUMP_FORMAT},
+                                        {NULL, NULL, 0, 0}};
 
 /* What the command line asks for. */
 typedef struct shift_args {
@@ -287,18 +320,23 @@ static int shift_number(shift_args *s, int id, const char *opt, const char *v) {
   long lo = id == SH_MAX_ERRORS ? 1 : 0;
   long hi = id == SH_MAX_ERRORS ? 100000 : id == SH_STEPS ? MS_CLI_MAX_STEPS : 2147483647L;
   if (!ms_cli_parse_long("shift", opt, v, lo, hi, &n)) return 0;
-  if (id == SH_MAX_ERRORS) s->opt.max_errors = (int)n;
-  else if (id == SH_STEPS) s->steps = n;
-  else s->seed = (unsigned long long)n;
+  if (id == SH_MAX_ERRORS)
+    s->opt.max_errors = (int)n;
+  else if (id == SH_STEPS)
+    s->steps = n;
+  else
+    s->seed = (unsigned long long)n;
   return 1;
 }
 
 /* Words: --semantics, --sweep, --code, --dump-format; 0 after a message. */
 static int shift_word(shift_args *s, int id, const char *opt, const char *v) {
-  static const char *const sems[] = {"shift", "located"}, *const sweeps[] = {"restart", "continue"},
+  static const char *const sems[] = {"shift", "located"},
+                           *const sweeps[] = {"restart", "continue"},
                            *const codes[] = {"auto", "native", "bytecode"},
                            *const formats[] = {"auto", "wide", "long"};
-  static const int code_values[] = {MS_SHIFT_NATIVE_AUTO, MS_SHIFT_NATIVE_ON, MS_SHIFT_NATIVE_OFF};
+  static const int code_values[] = {MS_SHIFT_NATIVE_AUTO, MS_SHIFT_NATIVE_ON,
+                                    MS_SHIFT_NATIVE_OFF};
   static const shift_dump_format format_values[] = {SHIFT_DUMP_AUTO, SHIFT_DUMP_WIDE,
                                                     SHIFT_DUMP_LONG};
   int k;
@@ -325,34 +363,72 @@ static int shift_word(shift_args *s, int id, const char *opt, const char *v) {
 /* One option into s; 0 after a message (a usage error). */
 static int shift_option(shift_args *s, int id, const char *opt, const char *v) {
   switch (id) {
-    case SH_CHECK: s->check = 1; return 1;
-    case SH_SUMMARY: s->summary = 1; return 1;
-    case SH_FINAL: s->final = 1; return 1;
-    case SH_QUIET: s->quiet = 1; return 1;
-    case SH_PROGRESS: s->quiet = -1; return 1;
-    case SH_NO_CPP: s->opt.preprocess = 0; return 1;
-    case SH_INCLUDE: s->incs[s->n_inc++] = v; return 1;
-    case SH_DEFINE: s->defs[s->n_def++] = v; return 1;
-    case SH_CPP: s->opt.cpp = v; return 1;
-    case SH_LIB: s->libs[s->n_lib++] = v; return 1;
-    case SH_TRACE: s->trace = v; return 1;
-    case SH_MODULE: s->module_path = v; return 1;
-    case SH_ENV: s->env_path = v; return 1;
-    case SH_DUMP: s->dump = v; return 1;
-    case SH_DUMP_VARS: s->dump_vars = v; return 1;
-    case SH_CC: s->cc = v; return 1;
+    case SH_CHECK:
+      s->check = 1;
+      return 1;
+    case SH_SUMMARY:
+      s->summary = 1;
+      return 1;
+    case SH_FINAL:
+      s->final = 1;
+      return 1;
+    case SH_QUIET:
+      s->quiet = 1;
+      return 1;
+    case SH_PROGRESS:
+      s->quiet = -1;
+      return 1;
+    case SH_NO_CPP:
+      s->opt.preprocess = 0;
+      return 1;
+    case SH_INCLUDE:
+      s->incs[s->n_inc++] = v;
+      return 1;
+    case SH_DEFINE:
+      s->defs[s->n_def++] = v;
+      return 1;
+    case SH_CPP:
+      s->opt.cpp = v;
+      return 1;
+    case SH_LIB:
+      s->libs[s->n_lib++] = v;
+      return 1;
+    case SH_TRACE:
+      s->trace = v;
+      return 1;
+    case SH_MODULE:
+      s->module_path = v;
+      return 1;
+    case SH_ENV:
+      s->env_path = v;
+      return 1;
+    case SH_DUMP:
+      s->dump = v;
+      return 1;
+    case SH_DUMP_VARS:
+      s->dump_vars = v;
+      return 1;
+    case SH_CC:
+      s->cc = v;
+      return 1;
     case SH_EMIT_C:
       if (!strcmp(v, "-"))
-        return fprintf(stderr, "mobshift shift: --emit-c needs a file (the C compiler reads "
-                               "it), not '-'\n"), 0;
+        return fprintf(stderr,
+                       "mobshift shift: --emit-c needs a file (the C compiler reads "
+                       "it), not '-'\n"),
+               0;
       s->emit_c = v;
       return 1;
-    case SH_STEP: return ms_cli_parse_duration("shift", opt, v, 1, &s->step);
-    case SH_UNTIL: return ms_cli_parse_duration("shift", opt, v, 0, &s->until);
+    case SH_STEP:
+      return ms_cli_parse_duration("shift", opt, v, 1, &s->step);
+    case SH_UNTIL:
+      return ms_cli_parse_duration("shift", opt, v, 0, &s->until);
     case SH_MAX_ERRORS:
     case SH_STEPS:
-    case SH_SEED: return shift_number(s, id, opt, v);
-    default: return shift_word(s, id, opt, v);
+    case SH_SEED:
+      return shift_number(s, id, opt, v);
+    default:
+      return shift_word(s, id, opt, v);
   }
 }
 
@@ -365,7 +441,8 @@ static int shift_parse(int argc, char **argv, shift_args *s) {
     if (id == MS_CLI_ARG_ERROR) return 2;
     if (id == MS_CLI_ARG_POSITIONAL) {
       if (s->file)
-        return ms_cli_usage_error("shift", "only one file, got '%s' and '%s'", s->file, a.value);
+        return ms_cli_usage_error("shift", "only one file, got '%s' and '%s'", s->file,
+                                  a.value);
       s->file = a.value;
     } else if (!shift_option(s, id, a.opt, a.value)) {
       return 2;
@@ -376,9 +453,15 @@ static int shift_parse(int argc, char **argv, shift_args *s) {
 }
 
 int ms_cmd_shift(int argc, char **argv) {
-  shift_args s = {.opt = ms_shift_options_default(), .step = 0.05, .until = -1.0, .steps = -1,
-                  .seed = 1, .sem = MS_SEM_SHIFT, .sweep = MS_SWEEP_RESTART,
-                  .code = MS_SHIFT_NATIVE_AUTO, .dump_format = SHIFT_DUMP_AUTO};
+  shift_args s = {.opt = ms_shift_options_default(),
+                  .step = 0.05,
+                  .until = -1.0,
+                  .steps = -1,
+                  .seed = 1,
+                  .sem = MS_SEM_SHIFT,
+                  .sweep = MS_SWEEP_RESTART,
+                  .code = MS_SHIFT_NATIVE_AUTO,
+                  .dump_format = SHIFT_DUMP_AUTO};
   s.incs = calloc((size_t)argc + 1, sizeof *s.incs);
   s.defs = calloc((size_t)argc + 1, sizeof *s.defs);
   s.libs = calloc((size_t)argc + 1, sizeof *s.libs);
@@ -546,14 +629,21 @@ int ms_cmd_shift(int argc, char **argv) {
   }
   if (tf.f) ms_world_trace_transitions(w, tf.f);
   /* the dump starts at t = 0, after the global setup */
-  if (df.f && !(dumper = shift_dump_open(ms_shift_model_kernel(sm), df.f, dump_vars,
-                                         s.dump_format))) {
+  if (df.f &&
+      !(dumper = shift_dump_open(ms_shift_model_kernel(sm), df.f, dump_vars, s.dump_format))) {
     rc = 2;
     goto run_done;
   }
   if (dumper && !shift_dump_rows(dumper, w)) goto run_done;
-  progress pr = {until, steps >= 0 ? steps : 2000, 0, 0, quiet < 0 ? 0.0 : 1.0, quiet > 0,
-                 {0, 0}, {tf.f ? &tf : NULL, df.f ? &df : NULL}, dumper};
+  progress pr = {until,
+                 steps >= 0 ? steps : 2000,
+                 0,
+                 0,
+                 quiet < 0 ? 0.0 : 1.0,
+                 quiet > 0,
+                 {0, 0},
+                 {tf.f ? &tf : NULL, df.f ? &df : NULL},
+                 dumper};
   clock_gettime(CLOCK_MONOTONIC, &pr.t0);
   ms_hooks hk = {boundary_hook, progress_hook, NULL, NULL, &pr};
   ms_world_set_hooks(w, &hk);

@@ -200,12 +200,15 @@ static const char *const sim_outputs[] = {"timeseries.csv", "summary.csv"};
 
 enum { SIM_ENV, SIM_OUT, SIM_DURATION, SIM_DT, SIM_SPRING, SIM_SEED, SIM_EVERY, SIM_QUIET };
 
-static const ms_cli_opt sim_opts[] = {
-    {"--env", NULL, 1, SIM_ENV},       {"--out", NULL, 1, SIM_OUT},
-    {"--duration", NULL, 1, SIM_DURATION}, {"--dt", NULL, 1, SIM_DT},
-    {"--spring", NULL, 1, SIM_SPRING}, {"--seed", NULL, 1, SIM_SEED},
-    {"--every", NULL, 1, SIM_EVERY},   {"--quiet", NULL, 0, SIM_QUIET},
-    {NULL, NULL, 0, 0}};
+static const ms_cli_opt sim_opts[] = {{"--env", NULL, 1, SIM_ENV},
+                                      {"--out", NULL, 1, SIM_OUT},
+                                      {"--duration", NULL, 1, SIM_DURATION},
+                                      {"--dt", NULL, 1, SIM_DT},
+                                      {"--spring", NULL, 1, SIM_SPRING},
+                                      {"--seed", NULL, 1, SIM_SEED},
+                                      {"--every", NULL, 1, SIM_EVERY},
+                                      {"--quiet", NULL, 0, SIM_QUIET},
+                                      {NULL, NULL, 0, 0}};
 
 /* KX,KY,KPSI: three numbers >= 0; 0 with a message. */
 static int parse_spring(const char *v, double spring[3]) {
@@ -221,7 +224,8 @@ static int parse_spring(const char *v, double spring[3]) {
       ok = 0;
     if (comma) p = comma + 1;
   }
-  if (!ok) fprintf(stderr, "mobshift simulate: --spring needs KX,KY,KPSI (three numbers >= 0)\n");
+  if (!ok)
+    fprintf(stderr, "mobshift simulate: --spring needs KX,KY,KPSI (three numbers >= 0)\n");
   return ok;
 }
 
@@ -235,17 +239,28 @@ typedef struct sim_args {
 /* One option's value into s; 0 after a message (a usage error). */
 static int sim_option(sim_args *s, int id, const char *opt, const char *v) {
   switch (id) {
-    case SIM_ENV: s->env_path = v; return 1;
-    case SIM_OUT: s->out_dir = v; return ms_cli_out_dir_ok("simulate", opt, v);
-    case SIM_DURATION: return ms_cli_parse_duration("simulate", opt, v, 1, &s->duration);
+    case SIM_ENV:
+      s->env_path = v;
+      return 1;
+    case SIM_OUT:
+      s->out_dir = v;
+      return ms_cli_out_dir_ok("simulate", opt, v);
+    case SIM_DURATION:
+      return ms_cli_parse_duration("simulate", opt, v, 1, &s->duration);
     case SIM_DT:
       if (!ms_cli_parse_duration("simulate", opt, v, 1, &s->dt)) return 0;
-      if (s->dt > 60) return fprintf(stderr, "mobshift simulate: --dt must be in (0, 60] s\n"), 0;
+      if (s->dt > 60)
+        return fprintf(stderr, "mobshift simulate: --dt must be in (0, 60] s\n"), 0;
       return 1;
-    case SIM_SPRING: return s->have_spring = parse_spring(v, s->spring);
-    case SIM_SEED: return ms_cli_parse_long("simulate", opt, v, 0, 2147483647L, &s->seed);
-    case SIM_EVERY: return ms_cli_parse_long("simulate", opt, v, 1, 2147483647L, &s->every);
-    case SIM_QUIET: s->quiet = 1; return 1;
+    case SIM_SPRING:
+      return s->have_spring = parse_spring(v, s->spring);
+    case SIM_SEED:
+      return ms_cli_parse_long("simulate", opt, v, 0, 2147483647L, &s->seed);
+    case SIM_EVERY:
+      return ms_cli_parse_long("simulate", opt, v, 1, 2147483647L, &s->every);
+    case SIM_QUIET:
+      s->quiet = 1;
+      return 1;
   }
   return 0;
 }
@@ -260,8 +275,9 @@ static int sim_parse(int argc, char **argv, sim_args *s, int *exit_status) {
     if (id == MS_CLI_ARG_ERROR) return *exit_status = 2, 1;
     if (id == MS_CLI_ARG_POSITIONAL) {
       if (s->module_path)
-        return *exit_status = ms_cli_usage_error("simulate", "one module file only ('%s')",
-                                                 a.value), 1;
+        return *exit_status =
+                   ms_cli_usage_error("simulate", "one module file only ('%s')", a.value),
+               1;
       s->module_path = a.value;
     } else if (!sim_option(s, id, a.opt, a.value)) {
       return *exit_status = 2, 1;

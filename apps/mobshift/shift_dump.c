@@ -152,7 +152,8 @@ int shift_dump_rows(shift_dump *d, ms_world *w) {
         double v = ms_world_get(w, d->cids[k], dt->vars[j]);
         if (d->long_format)
           fprintf(d->out, "%.17g,%s,%ld,%s,%s,%.17g\n", t, type, id,
-                  ms_type_var_name(dt->t, dt->vars[j]), ms_type_var_unit(dt->t, dt->vars[j]), v);
+                  ms_type_var_name(dt->t, dt->vars[j]), ms_type_var_unit(dt->t, dt->vars[j]),
+                  v);
         else
           fprintf(d->out, ",%.17g", v);
       }

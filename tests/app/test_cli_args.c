@@ -40,8 +40,10 @@ static void equals_and_space_are_one(void **state) {
   assert_int_equal(walk(6, v2, i2, s2), 4);
   for (int k = 0; k < 4; k++) {
     assert_int_equal(i1[k], i2[k]);
-    if (s1[k]) assert_string_equal(s1[k], s2[k]);
-    else assert_null(s2[k]);
+    if (s1[k])
+      assert_string_equal(s1[k], s2[k]);
+    else
+      assert_null(s2[k]);
   }
   assert_int_equal(i1[0], OPT_ENV);
   assert_string_equal(s1[0], "e.yaml");
@@ -77,9 +79,10 @@ static void help_is_known_everywhere(void **state) {
 /* Each usage error ends the walk with MS_CLI_ARG_ERROR. */
 static void usage_errors(void **state) {
   (void)state;
-  char *bad[][2] = {{"cmd", "--bogus"},    {"cmd", "--env"},   {"cmd", "--quiet=1"},
-                    {"cmd", "--en=x"},     {"cmd", "-x"},      {"cmd", "-j"},
-                    {"cmd", "--qui"}, /* never abbreviated */ {"cmd", "--help=1"}};
+  char *bad[][2] = {{"cmd", "--bogus"},   {"cmd", "--env"},
+                    {"cmd", "--quiet=1"}, {"cmd", "--en=x"},
+                    {"cmd", "-x"},        {"cmd", "-j"},
+                    {"cmd", "--qui"},     /* never abbreviated */ {"cmd", "--help=1"}};
   for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
     int ids[16];
     const char *vals[16];
