@@ -100,3 +100,20 @@ if(TARGET t_mob_dp_dp_determinism)
   target_compile_definitions(t_mob_dp_dp_determinism PRIVATE
     MS_PID_PLUGIN_PATH="$<TARGET_FILE:pid_plugin>")
 endif()
+
+# The Python package (python/mobshift) under Debian's pytest, against the built
+# libmobshift.so and CLI (tests/python; label python). Not in sanitizer builds: a Python
+# process cannot load a library built with AddressSanitizer (docs/python.md).
+find_program(MS_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(MS_PYTHON3 AND NOT MS_SANITIZE AND TARGET mobshift_shared)
+  execute_process(COMMAND ${MS_PYTHON3} -c "import numpy, pytest" RESULT_VARIABLE ms_py_missing
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(ms_py_missing)
+    message(STATUS "tests/python skipped: ${MS_PYTHON3} lacks numpy or pytest (scripts/deps.sh)")
+  else()
+    add_test(NAME python COMMAND ${MS_PYTHON3} -m pytest -q -p no:cacheprovider
+             ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python PROPERTIES LABELS python TIMEOUT 600 ENVIRONMENT
+      "MOBSHIFT_LIB=$<TARGET_FILE:mobshift_shared>;MOBSHIFT_CLI=$<TARGET_FILE:mobshift_cli>;MOBSHIFT_SOURCE_DIR=${CMAKE_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+  endif()
+endif()

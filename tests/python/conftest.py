@@ -72,3 +72,15 @@ def csv_text(rows):
     out = io.StringIO()
     csv.writer(out, lineterminator="\n").writerows(rows)
     return out.getvalue()
+
+
+def assert_same_text(got, want, what="text"):
+    """got == want, or an error naming the first line that differs (pytest's own diff of
+    two long texts can take minutes)."""
+    if got == want:
+        return
+    a, b = got.splitlines(), want.splitlines()
+    for i, (x, y) in enumerate(zip(a, b)):
+        if x != y:
+            raise AssertionError(f"{what}: line {i + 1} differs:\n  python: {x}\n  cli:    {y}")
+    raise AssertionError(f"{what}: {len(a)} lines from Python, {len(b)} from the CLI")

@@ -14,7 +14,7 @@ import os
 import pytest
 
 import mobshift
-from conftest import assert_table_equal, g10, model, read_csv
+from conftest import assert_same_text, assert_table_equal, g10, model, read_csv
 
 MODULE = model("mob", "module.yaml")
 SS5 = model("mob", "env-ss5.yaml")
@@ -26,7 +26,7 @@ def test_simulate_equals_cli(cli, tmp_path):
     p = cli(["simulate", MODULE, "--env", SS5, "--duration", "10min", "--spring",
              "1.2e6,1.7e6,1.5e10", "--every", "3", "--quiet", "--out", out])
     r = mobshift.simulate(MODULE, SS5, duration="10min", spring=SPRING, every=3)
-    assert r.report == p.stdout
+    assert_same_text(r.report, p.stdout, "stdout")
     assert_table_equal(r.tables["timeseries"], out / "timeseries.csv")
     header, rows = read_csv(out / "summary.csv")
     assert header == ["output", "unit", "mean", "std", "min", "max"]
@@ -54,9 +54,9 @@ def test_run_equals_cli(cli, tmp_path):
              "--warmup", "5min", "--every", "4", "--seed", "11", "--quiet", "--out", out])
     r = mobshift.run(MODULE, env, scenario=scen, duration="65min", warmup="5min", every=4,
                      seed=11)
-    assert r.report == p.stdout
+    assert_same_text(r.report, p.stdout, "stdout")
     assert_table_equal(r.tables["timeseries"], out / "timeseries.csv")
-    assert r.transitions_text == (out / "transitions.jsonl").read_text()
+    assert_same_text(r.transitions_text, (out / "transitions.jsonl").read_text(), "transitions")
     assert any(t.get("name") == "fp1" and t["to"] == "stopped" for t in r.transitions)
     check_summary(r, out / "summary.csv")
     assert r.summary["event_1_time"].value == 3600
@@ -72,13 +72,13 @@ def test_run_mob_equals_cli(cli, tmp_path):
     p = cli(["run", mob, "--env", SS5, "--scenario", scen, "--duration", "32min", "--warmup",
              "60", "--every", "7", "--quiet", "--out", out])
     r = mobshift.run(mob, SS5, scenario=scen, duration="32min", warmup=60, every=7)
-    assert r.report == p.stdout
+    assert_same_text(r.report, p.stdout, "stdout")
     names = sorted(f[:-4] for f in os.listdir(out) if f.endswith(".csv") and f != "summary.csv")
     assert sorted(r.tables) == names == ["bridge_1", "bridge_2", "module_m1", "module_m2",
                                          "module_m3"]
     for name in names:
         assert_table_equal(r.tables[name], out / f"{name}.csv")
-    assert r.transitions_text == (out / "transitions.jsonl").read_text()
+    assert_same_text(r.transitions_text, (out / "transitions.jsonl").read_text(), "transitions")
     check_summary(r, out / "summary.csv")
     assert "module_m2.x" in r.columns and r.units["bridge_1.rel_lateral"] == "m"
 
