@@ -34,9 +34,9 @@ class File:
         self._h = handle
 
     def __del__(self):
-        if getattr(self, "_h", None):
+        if getattr(self, "_h", None) and lib is not None:  # lib is None at interpreter exit
             lib.ms_session_file_free(self._h)
-            self._h = None
+        self._h = None
 
     @property
     def kind(self):

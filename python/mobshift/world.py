@@ -65,9 +65,9 @@ class World:
 
     def close(self):
         """Frees the world (it cannot be used afterwards)."""
-        if getattr(self, "_h", None):
+        if getattr(self, "_h", None) and lib is not None:  # lib is None at interpreter exit
             lib.ms_session_world_free(self._h)
-            self._h = None
+        self._h = None
 
     __del__ = close
 
