@@ -134,6 +134,10 @@ test -s "$out/elsewhere/dp/timeseries.csv"
 rc=0
 (cd "$out/elsewhere" && "$Q/bin/mobshift" check nosuch.yaml > /dev/null 2> nosuch.err) || rc=$?
 test $rc -eq 1 && grep -q "^nosuch.yaml: " "$out/elsewhere/nosuch.err" || fail "nosuch: rc $rc"
+# --opt=FILE too, and the build tree's binary finds the source tree's models
+(cd "$out/elsewhere" && "$Q/bin/mobshift" simulate module.yaml --env=env-calm.yaml \
+   --duration 1s --quiet > /dev/null)
+(cd "$out/elsewhere" && "$bin" check models/plans/small.yaml) | grep -q "^$src/models/plans/small.yaml: ok"
 # MOBSHIFT_DATA_DIR wins; a local file wins over the shipped one
 MOBSHIFT_DATA_DIR=$src "$Q/bin/mobshift" version | grep -q "^data: *$src$"
 printf 'kind: environment\nname: local\n' > "$out/elsewhere/env-ss5.yaml"
