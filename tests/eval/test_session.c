@@ -7,7 +7,9 @@
  *                     and its rows follow `every`;
  *   world_get_set     a world read and written by type, id and name; lookups that fail;
  *   shift_trace       a SHIFT world's trace is ms_world_trace_transitions' text;
- *   bad_file          a reader's error gives file, line, column and every diagnostic;
+ *   mob_run           a MOB run's tables (module_NAME, bridge_K), rows and summary;
+ *   bad_file          a reader's error gives file, line, column and every diagnostic, a
+ *                     SHIFT source error its first error's;
  *   bad_arguments     a step count, dt, warm-up or kind refused with MS_ERR_ARG. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -191,6 +193,31 @@ static void shift_trace(void **state) {
   ms_session_world_free(w);
 }
 
+static void mob_run(void **state) {
+  (void)state;
+  ms_session_file *m = read_ok(MS_SOURCE_DIR "/models/mob/mob-3.yaml"), *e = read_ok(ENV);
+  ms_session_result *r = NULL;
+  assert_int_equal(ms_session_run(m, e, NULL, NULL, NULL, 20, 0.5, 0, -1, 2, &r, NULL), MS_OK);
+  static const char *const names[5] = {"module_m1", "module_m2", "module_m3", "bridge_1",
+                                       "bridge_2"};
+  assert_int_equal(ms_session_result_table_count(r), 5);
+  for (int i = 0; i < 5; i++) {
+    assert_string_equal(ms_session_result_table_name(r, i), names[i]);
+    assert_int_equal(ms_session_result_table_rows(r, i), 40 / 2 + 1);
+  }
+  assert_string_equal(ms_session_result_col_name(r, 3, 0), "t");
+  assert_true(ms_session_result_col_data(r, 3, 0)[20] == 20);
+  int last = ms_session_result_summary_rows(r) - 1;
+  assert_string_equal(ms_session_result_summary_name(r, last), "warmup");
+  assert_string_equal(ms_session_result_summary_note(r, last), "excluded from every statistic");
+  assert_non_null(
+      strstr(ms_session_result_transitions(r), "\"type\":\"Supervisory_Controller\""));
+  assert_non_null(strstr(ms_session_result_report(r), "3 modules on DP"));
+  ms_session_result_free(r);
+  ms_session_file_free(m);
+  ms_session_file_free(e);
+}
+
 static void bad_file(void **state) {
   (void)state;
   char path[] = "/tmp/ms_session_bad_XXXXXX";
@@ -210,10 +237,25 @@ static void bad_file(void **state) {
   /* every diagnostic, one per line: the seed, then the wind's */
   assert_non_null(strchr(ms_session_error_text(err), '\n'));
   assert_non_null(strstr(ms_session_error_text(err), ":4:"));
-  assert_int_equal(ms_session_file_read("/nonexistent.yaml", "module", &file, err),
-                   MS_ERR_IO);
+  assert_int_equal(ms_session_file_read("/nonexistent.yaml", "module", &file, err), MS_ERR_IO);
   assert_string_equal(ms_session_error_file(err), "/nonexistent.yaml");
   remove(path);
+  /* SHIFT: every diagnostic, the first error located */
+  char hs[] = "/tmp/ms_session_bad_XXXXXX";
+  fd = mkstemp(hs);
+  assert_true(fd >= 0);
+  f = fdopen(fd, "w");
+  fputs("type Ball {\n  output number x;\n  flow default { x' = y; };\n}\n", f);
+  fclose(f);
+  ms_session_world *w = NULL;
+  assert_true(ms_session_world_shift(hs, 0.05, 1, NULL, NULL, "bytecode", 0, NULL, 0, NULL, 0,
+                                     NULL, 0, NULL, NULL, &w, err) < 0);
+  assert_null(w);
+  assert_string_equal(ms_session_error_file(err), hs);
+  assert_int_equal(ms_session_error_line(err), 3);
+  assert_int_equal(ms_session_error_col(err), 18);
+  assert_non_null(strstr(ms_session_error_text(err), "undeclared identifier 'y'"));
+  remove(hs);
   ms_session_error_free(err);
 }
 
@@ -242,7 +284,8 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(simulate_bits), cmocka_unit_test(run_bits),
       cmocka_unit_test(world_get_set), cmocka_unit_test(shift_trace),
-      cmocka_unit_test(bad_file),      cmocka_unit_test(bad_arguments),
+      cmocka_unit_test(mob_run),       cmocka_unit_test(bad_file),
+      cmocka_unit_test(bad_arguments),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
