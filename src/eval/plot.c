@@ -229,6 +229,39 @@ static void forces_figure(fig_ctx *c, const ms_plot_module *m, const char *p) {
   ms_report_text_printf(c->t, "unset multiplot\n");
 }
 
+/* The environmental and other loads on the hull, body axes: every one the table has. */
+static void loads_figure(fig_ctx *c, const ms_plot_module *m, const char *p) {
+  const ms_run_table *T = m->table;
+  static const char *const kind[] = {"wind", "drift", "current", "soliton", "station", "ext"};
+  const char *axis[3] = {"X", "Y", "N"},
+             *unit[3] = {"surge X [MN]", "sway Y [MN]", "yaw N [MN m]"};
+  int n = 0;
+  for (int k = 0; k < 6; k++) {
+    char a[32];
+    snprintf(a, sizeof a, "X_%s", kind[k]);
+    n += col(T, a) >= 0;
+  }
+  if (n == 0) return;
+  fig_begin(c, p, "loads", "loads on the hull, body axes", 1);
+  ms_report_text_printf(c->t,
+                        "set multiplot layout 3,1 title 'environmental and other loads "
+                        "(body axes)'\nunset title\nset key outside right\n");
+  for (int i = 0; i < 3; i++) {
+    ms_report_text_printf(c->t, "set ylabel '%s'\n", unit[i]);
+    int first = 1;
+    for (int k = 0; k < 6; k++) {
+      char a[32];
+      snprintf(a, sizeof a, "%s_%s", axis[i], kind[k]);
+      if (col(T, a) < 0) continue;
+      series(c, m->csv, col(T, a), 1e-6, 1 + k, kind[k], first);
+      first = 0;
+    }
+    mode_key(c);
+    ms_report_text_printf(c->t, "\n");
+  }
+  ms_report_text_printf(c->t, "unset multiplot\n");
+}
+
 /* Columns named NAME_suffix for every NAME: their indices into idx (at most max). */
 static int suffixed(const ms_run_table *T, const char *suffix, const char *prefix, int *idx,
                     int max) {
@@ -368,6 +401,7 @@ static void module_figures(fig_ctx *c, ms_plot_module *m) {
   footprint_figure(c, m, p);
   heading_figure(c, m, p);
   forces_figure(c, m, p);
+  loads_figure(c, m, p);
   device_figure(c, m, p, "thrust", "thrust of each thruster", "", "_T", "thrust [MN]", 1e-6);
   device_figure(c, m, p, "azimuth", "azimuth of each thruster", "", "_alpha", "azimuth [deg]",
                 180.0 / PI);

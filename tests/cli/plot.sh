@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # mobshift plot: the standard figures of a one-module run (the shipped module in sea state
-# 5, 15 min, thruster fp1 stopped at 8 min) and of the shipped MOB (mob-3.yaml, 10 min):
+# 5, 15 min, thruster fp1 stopped at 8 min) and of the shipped MOB (mob-3.yaml, 6 min):
 # every figure its data allow exists and is valid SVG (python3's XML parser), the mode
 # change is in the time axes' legend, the data gnuplot read after the warm-up (its stats,
 # ranges.csv) have the summary's maxima (radial and heading error, power; a bridge's
@@ -38,21 +38,21 @@ EOF
   --warmup 5min --out "$dir/one" --quiet > /dev/null 2> "$dir/err" || die "run: $(cat "$dir/err")"
 "$bin" plot "$dir/one" --model "$m/module.yaml" --env "$m/env-ss5.yaml" 2> "$dir/err" ||
   die "plot: $(cat "$dir/err")"
-grep -q '10 figures (svg)' "$dir/err" || die "plot said: $(cat "$dir/err")"
+grep -q '11 figures (svg)' "$dir/err" || die "plot said: $(cat "$dir/err")"
 ls "$dir/one/plots"/*.part > /dev/null 2>&1 && die "a .part left in the plots"
 
-# --- a MOB run: 3 modules x 10 figures, 2 bridges
-"$bin" run "$m/mob-3.yaml" --env "$m/env-ss5.yaml" --duration 10min --warmup 3min \
+# --- a MOB run: 3 modules x 11 figures, 2 bridges
+"$bin" run "$m/mob-3.yaml" --env "$m/env-ss5.yaml" --duration 6min --warmup 2min \
   --out "$dir/mob" --quiet > /dev/null 2> "$dir/err" || die "MOB run: $(cat "$dir/err")"
 "$bin" plot "$dir/mob" -o "$dir/mobplots" --model "$m/mob-3.yaml" --env "$m/env-ss5.yaml" \
   2> "$dir/err" || die "MOB plot: $(cat "$dir/err")"
-grep -q '32 figures (svg)' "$dir/err" || die "MOB plot said: $(cat "$dir/err")"
+grep -q '35 figures (svg)' "$dir/err" || die "MOB plot said: $(cat "$dir/err")"
 
 python3 - "$dir" <<'EOF' || fail=1
 import csv, sys, xml.etree.ElementTree as ET
 d = sys.argv[1]
 errors = []
-KINDS = ["pose", "errors", "footprint", "heading", "forces", "thrust", "azimuth", "power",
+KINDS = ["pose", "errors", "footprint", "heading", "forces", "loads", "thrust", "azimuth", "power",
          "buses", "spectra"]
 
 def svg(path, texts=()):
