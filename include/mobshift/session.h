@@ -195,7 +195,8 @@ const char *ms_session_world_var_name(const ms_session_world *w, const char *typ
  * algebraic values are evaluated now. */
 ms_status ms_session_world_get(ms_session_world *w, const char *type, long id, const char *var,
                                double *value, ms_session_error *err);
-/* Writes it (between steps, applied at once); a connected input is refused. */
+/* Writes it (between steps, applied at once). An algebraic variable is refused
+ * (MS_ERR_TYPE); a connected input keeps reading its source (its own value is hidden). */
 ms_status ms_session_world_set(ms_session_world *w, const char *type, long id, const char *var,
                                double value, ms_session_error *err);
 /* The mode of component (type, id), or NULL when there is none. */

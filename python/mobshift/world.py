@@ -135,7 +135,9 @@ class World:
         return v.value
 
     def set(self, type, id, var, value):
-        """Writes variable var of component (type, id), at once (between steps)."""
+        """Writes variable var of component (type, id), at once (between steps). An
+        algebraic variable is refused; an input connected to another component keeps
+        reading its source."""
         call(lib.ms_session_world_set, self._h, enc(type), int(id), enc(var), float(value),
              kind="lookup")
 
