@@ -55,8 +55,9 @@ int ms_session_error_line(const ms_session_error *err);
 int ms_session_error_col(const ms_session_error *err);
 /* Its message without the "file:line:col: " prefix. */
 const char *ms_session_error_message(const ms_session_error *err);
-/* Every diagnostic, one per line, exactly as the CLI prints them on stderr (the first
- * one is "file:line:col: message" when it has a position). */
+/* Every diagnostic, one per line: for a bad file or program exactly what the CLI prints
+ * on stderr (the first one "file:line:col: message" when it has a position); for a bad
+ * argument or a failed run the CLI's message without its "mobshift CMD: " prefix. */
 const char *ms_session_error_text(const ms_session_error *err);
 
 /* ------------------------------------------------------------------- files -- */
