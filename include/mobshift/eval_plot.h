@@ -109,6 +109,7 @@ typedef struct ms_plot_module {
   const char *spectra;       /* a data file of the spectra (ms_plot_spectra_write) or NULL */
   int n_spectra;             /* points in it */
   char spectra_names[4][32]; /* their names */
+  int has_prediction;        /* the spectra file holds the prediction */
 } ms_plot_module;
 
 /* One joint of a MOB run (bridge_K.csv) and its bridge's tolerances. */

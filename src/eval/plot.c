@@ -321,9 +321,14 @@ static void spectra_figure(fig_ctx *c, const ms_plot_module *m, const char *p) {
     gp_str(c->t, m->spectra);
     ms_report_text_printf(c->t,
                           "' index %d using 1:2 with linespoints lt 1 pt 7 ps 0.4 title "
-                          "'run (Welch)', '' index %d using 1:3 with lines lt 2 lw 2 "
-                          "title 'RAO prediction'\n",
-                          i, i);
+                          "'run (Welch)'",
+                          i);
+    if (m->has_prediction)
+      ms_report_text_printf(c->t,
+                            ", '' index %d using 1:3 with lines lt 2 lw 2 title "
+                            "'RAO prediction'",
+                            i);
+    ms_report_text_printf(c->t, "\n");
   }
   ms_report_text_printf(c->t, "unset multiplot\n");
 }

@@ -177,6 +177,7 @@ ms_status ms_plot_spectra_write(const ms_run_table *t, const ms_mob_module_def *
                                 ms_report_text *out, ms_plot_module *mod, ms_error *err) {
   int ct = ms_run_table_col(t, "t"), cpsi = ms_run_table_col(t, "psi");
   mod->n_spectra = 0;
+  mod->has_prediction = pred != NULL;
   if (ct < 0 || t->n_rows < 2) return ms_error_set(err, MS_ERR_ARG, "spectra: no time column");
   double dt = ms_run_table_at(t, 1, ct) - ms_run_table_at(t, 0, ct);
   int pick[4], n_pick = pick_points(t, md, pick);
