@@ -36,10 +36,11 @@ const char *ms_report_better_name(ms_report_better b);
 ms_report_better ms_report_better_of(const char *metric);
 
 /* X(name, text): the kinds of plot of a recorded case. */
-#define MS_REPORT_PLOT_LIST(X)                                                         \
-  X(MS_REPORT_PLOT_FOOTPRINT, "footprint") /* east/north scatter per module */         \
-  X(MS_REPORT_PLOT_SERIES, "series")       /* radial and heading error against time */ \
-  X(MS_REPORT_PLOT_BRIDGE, "bridge")       /* MOB: relative motion of neighbours */
+#define MS_REPORT_PLOT_LIST(X)                                                           \
+  X(MS_REPORT_PLOT_FOOTPRINT, "footprint")   /* east/north scatter per module */         \
+  X(MS_REPORT_PLOT_SERIES, "series")         /* radial and heading error against time */ \
+  X(MS_REPORT_PLOT_BRIDGE, "bridge")         /* MOB: relative motion of neighbours */    \
+  X(MS_REPORT_PLOT_CAPABILITY, "capability") /* the designs' DP capability polars */
 
 typedef enum ms_report_plot_kind {
 #define MS_X_(name, text) name,
@@ -71,6 +72,8 @@ void ms_report_text_html(ms_report_text *t, const char *s);
 typedef struct ms_report_def {
   int max_cases;     /* recorded cases plotted, at most [-] (the rest are listed) */
   int width, height; /* size of one plot [px] */
+  int capability;    /* 1: the designs' DP capability polar (Level 1, intact; one-module
+                        designs whose files read), one plot after the recorded cases */
 } ms_report_def;
 
 ms_report_def ms_report_def_default(void);
@@ -79,9 +82,11 @@ typedef struct ms_report ms_report;
 
 /* Reads the store at path (read-only; a runner may be writing): its plan name, designs
  * in plan order, cases, the metrics of every done case, and chooses the recorded done
- * cases to plot. progress (may be NULL) is called after each case's metrics with the
- * cases read and the total. MS_ERR_NOTFOUND for a missing file, MS_ERR_SCHEMA for a file
- * that is not a store, MS_ERR_ARG for a bad definition. */
+ * cases to plot; with def->capability, each design's capability polar from the files
+ * the store names (those that do not read are noted in the report, not an error). progress (may
+ * be NULL) is called after each case's metrics with the cases read and the total.
+ * MS_ERR_NOTFOUND for a missing file, MS_ERR_SCHEMA for a file that is not a store, MS_ERR_ARG
+ * for a bad definition. */
 ms_status ms_report_load(const char *path, const ms_report_def *def,
                          void (*progress)(long done, long total, void *user), void *user,
                          ms_report **out, ms_error *err);

@@ -4,6 +4,7 @@
  * does not give are read here from the file itself, read-only: the designs in plan
  * order and each case's environment variant (the explicit case's name, or for a grid
  * variant its overrides from the `params` JSON) with its `record` flag. */
+#include <mobshift/eval_capability.h>
 #include <mobshift/eval_report.h>
 
 #include <math.h>
@@ -182,6 +183,12 @@ struct ms_report {
   rp_acc *acc; /* [group][design][cap_names] */
   rp_plot *plots;
   int n_plots;
+  /* DP capability (Level 1, intact) of each design, computed from its files: cap[d]
+   * valid when cap_ok[d], else cap_note[d] says why not */
+  ms_cap_result *cap;
+  int cap_ok[MS_EVAL_MAX_DESIGNS];
+  char cap_note[MS_EVAL_MAX_DESIGNS][192];
+  int n_cap; /* designs with a polar */
 };
 
 ms_report_def ms_report_def_default(void) {
@@ -190,6 +197,7 @@ ms_report_def ms_report_def_default(void) {
   d.max_cases = 24;
   d.width = 560;
   d.height = 400;
+  d.capability = 1;
   return d;
 }
 
@@ -203,6 +211,7 @@ void ms_report_free(ms_report *r) {
   free(r->names);
   free(r->acc);
   free(r->plots);
+  free(r->cap);
   ms_eval_store_close(r->store);
   free(r);
 }
@@ -517,11 +526,11 @@ static ms_status choose_plots(ms_report *r, ms_error *err) {
   }
   free(S.x);
   qsort(idx, (size_t)take, sizeof *idx, cmp_case);
-  if (st == MS_OK && !(r->plots = malloc((size_t)(3 * take + 1) * sizeof *r->plots)))
+  if (st == MS_OK && !(r->plots = malloc((size_t)(3 * take + 2) * sizeof *r->plots)))
     st = ms_error_set(err, MS_ERR_NOMEM, "out of memory");
   for (long i = 0; st == MS_OK && i < take; i++) {
     int m = mods[idx[i].c];
-    for (int k = 0; k < MS_REPORT_PLOT_COUNT; k++) {
+    for (int k = 0; k < MS_REPORT_PLOT_CAPABILITY; k++) {
       if (k == MS_REPORT_PLOT_BRIDGE && m < 2) continue;
       r->plots[r->n_plots++] = (rp_plot){(ms_report_plot_kind)k, idx[i].c, m};
     }
@@ -548,6 +557,121 @@ static ms_status load_metrics(ms_report *r, void (*progress)(long, long, void *)
     if (progress) progress(i + 1, r->n_cases, user);
   }
   return MS_OK;
+}
+
+/* ------------------------------------------------------------- capability -- */
+
+/* The overrides of a design (a JSON object of key: number or text, as the store keeps
+ * them) applied to its DP definition; json_each parses them. */
+static ms_status apply_overrides(const char *json, const char *base, ms_dp_def *dp,
+                                 ms_error *err) {
+  if (!json || !json[0]) return MS_OK;
+  sqlite3 *db = NULL;
+  sqlite3_stmt *q = NULL;
+  ms_status st = MS_OK;
+  if (sqlite3_open(":memory:", &db) != SQLITE_OK ||
+      sqlite3_prepare_v2(db, "SELECT key, value, type FROM json_each(?1)", -1, &q, NULL) !=
+          SQLITE_OK) {
+    st = ms_error_set(err, MS_ERR_NOMEM, "report: sqlite: %s", sqlite3_errmsg(db));
+    goto done;
+  }
+  sqlite3_bind_text(q, 1, json, -1, SQLITE_STATIC);
+  int rc;
+  while (st == MS_OK && (rc = sqlite3_step(q)) == SQLITE_ROW) {
+    ms_eval_param prm;
+    memset(&prm, 0, sizeof prm);
+    const unsigned char *k = sqlite3_column_text(q, 0), *type = sqlite3_column_text(q, 2);
+    snprintf(prm.key, sizeof prm.key, "%s", k ? (const char *)k : "");
+    if (type &&
+        (!strcmp((const char *)type, "integer") || !strcmp((const char *)type, "real"))) {
+      prm.value.number = sqlite3_column_double(q, 1);
+    } else {
+      const unsigned char *v = sqlite3_column_text(q, 1);
+      prm.value.is_text = 1;
+      snprintf(prm.value.text, sizeof prm.value.text, "%s", v ? (const char *)v : "");
+    }
+    st = ms_eval_override_apply(&ms_dp_schema, dp, &prm, base, err);
+  }
+  if (st == MS_OK && rc != SQLITE_DONE)
+    st =
+        ms_error_set(err, MS_ERR_PARSE, "report: overrides '%s': %s", json, sqlite3_errmsg(db));
+done:
+  sqlite3_finalize(q);
+  sqlite3_close(db);
+  return st;
+}
+
+/* One design's polar from its module file, DP file (the design's, else the module's)
+ * and overrides; the reason in note when it cannot be made. */
+static int design_capability(const char *kind, const char *file, const char *dp_file,
+                             const char *overrides, ms_cap_result *out, char *note,
+                             size_t note_size) {
+  if (!kind || strcmp(kind, "module")) {
+    snprintf(note, note_size, "a MOB design: the polar is computed for one module");
+    return 0;
+  }
+  ms_mob_module_def md = ms_mob_module_def_default();
+  ms_dp_def *dp = malloc(sizeof *dp);
+  ms_mob_module *mod = NULL;
+  ms_error e;
+  int ok = 0;
+  if (!dp) {
+    snprintf(note, note_size, "out of memory");
+    return 0;
+  }
+  *dp = ms_dp_def_default();
+  const char *dpf = dp_file && dp_file[0] ? dp_file : NULL;
+  if (ms_mob_module_read(file, &md, NULL, &e) != MS_OK ||
+      ms_dp_read(dpf ? dpf : md.dp, dp, NULL, &e) != MS_OK ||
+      apply_overrides(overrides, file, dp, &e) != MS_OK ||
+      ms_mob_module_create(&md, &mod, &e) != MS_OK) {
+    snprintf(note, note_size, "not computed: %.170s", e.message);
+  } else {
+    ms_cap_def def = ms_cap_def_default();
+    if (ms_cap_module(mod, dp, &def, out, &e) != MS_OK)
+      snprintf(note, note_size, "not computed: %.170s", e.message);
+    else
+      ok = 1;
+  }
+  ms_mob_module_free(mod);
+  free(dp);
+  return ok;
+}
+
+/* Every design's Level 1 intact polar, from the files the store names. */
+static ms_status load_capability(ms_report *r, ms_error *err) {
+  if (!r->def.capability || r->n_designs == 0) return MS_OK;
+  r->cap = calloc((size_t)r->n_designs, sizeof *r->cap);
+  if (!r->cap) return ms_error_set(err, MS_ERR_NOMEM, "out of memory");
+  for (int d = 0; d < r->n_designs; d++)
+    snprintf(r->cap_note[d], sizeof r->cap_note[d], "not in the store's designs table");
+  sqlite3 *db = NULL;
+  sqlite3_stmt *q = NULL;
+  ms_status st = MS_OK;
+  if (sqlite3_open_v2(r->path, &db, SQLITE_OPEN_READONLY, NULL) != SQLITE_OK ||
+      sqlite3_prepare_v2(db, "SELECT name, kind, file, dp, overrides FROM designs", -1, &q,
+                         NULL) != SQLITE_OK) {
+    st = sql_fail(db, r->path, err);
+    goto done;
+  }
+  sqlite3_busy_timeout(db, 10000);
+  while (sqlite3_step(q) == SQLITE_ROW) {
+    const char *col[5];
+    for (int i = 0; i < 5; i++) col[i] = (const char *)sqlite3_column_text(q, i);
+    int d = -1;
+    for (int k = 0; col[0] && k < r->n_designs; k++)
+      if (!strcmp(r->designs[k], col[0])) d = k;
+    if (d < 0 || !col[2]) continue;
+    r->cap_ok[d] = design_capability(col[1], col[2], col[3], col[4], &r->cap[d], r->cap_note[d],
+                                     sizeof r->cap_note[d]);
+    r->n_cap += r->cap_ok[d];
+  }
+done:
+  sqlite3_finalize(q);
+  sqlite3_close(db);
+  if (st == MS_OK && r->n_cap > 0)
+    r->plots[r->n_plots++] = (rp_plot){MS_REPORT_PLOT_CAPABILITY, -1, 0};
+  return st;
 }
 
 ms_status ms_report_load(const char *path, const ms_report_def *def,
@@ -603,6 +727,7 @@ ms_status ms_report_load(const char *path, const ms_report_def *def,
     if (st == MS_OK) st = load_metrics(r, progress, user, err);
   }
   if (st == MS_OK) st = choose_plots(r, err);
+  if (st == MS_OK) st = load_capability(r, err);
   if (st != MS_OK) {
     ms_report_free(r);
     return st;
@@ -747,6 +872,48 @@ static void script_bridge(ms_report_text *t, const ms_report *r, const rp_plot *
   ms_report_text_printf(t, "\nunset y2tics\nunset y2label\nset ytics mirror\n");
 }
 
+/* The designs' polars in one plot: the Beaufort number held against the direction the
+ * weather comes from, 0 deg (ahead) at the top, clockwise; one dash type a design. */
+static void script_capability(ms_report_text *t, const ms_report *r, const char *dir, int k) {
+  int max_bf = 1;
+  for (int d = 0; d < r->n_designs; d++)
+    for (int i = 0; r->cap_ok[d] && i < r->cap[d].n; i++)
+      if (r->cap[d].points[i].beaufort > max_bf) max_bf = r->cap[d].points[i].beaufort;
+  ms_report_text_printf(t, "set output '");
+  text_gp(t, dir);
+  ms_report_text_printf(
+      t,
+      "/plot_%d.svg'\nset polar\nset angles degrees\nset theta top clockwise\n"
+      "set size square\nunset border\nunset xtics\nunset ytics\n"
+      "set grid polar 30\nset rrange [0:%d]\nset rtics 1\nset ttics 0,30\n"
+      "set key below\nset title 'DP capability, Level 1 (static), intact: "
+      "highest Beaufort number held [-] by direction from the bow [deg]'\n"
+      "$cap%d << EOD\n",
+      k, max_bf + 1, k);
+  for (int i = 0; i <= MS_CAP_DIRECTIONS; i++) {
+    ms_report_text_printf(t, "%g", 10.0 * (i % MS_CAP_DIRECTIONS));
+    for (int d = 0; d < r->n_designs; d++) {
+      if (!r->cap_ok[d]) continue;
+      int b = r->cap[d].points[i % MS_CAP_DIRECTIONS].beaufort;
+      ms_report_text_printf(t, " %d", b < 0 ? 0 : b);
+    }
+    ms_report_text_printf(t, "\n");
+  }
+  ms_report_text_printf(t, "EOD\nplot ");
+  int col = 2;
+  for (int d = 0; d < r->n_designs; d++) {
+    if (!r->cap_ok[d]) continue;
+    ms_report_text_printf(t, "%s$cap%d using 1:%d with linespoints lw 2 dt %d pt %d title '",
+                          col > 2 ? ", " : "", k, col, col - 1, col + 4);
+    text_gp(t, r->designs[d]);
+    ms_report_text_printf(t, "'");
+    col++;
+  }
+  ms_report_text_printf(t,
+                        "\nunset polar\nset border\nset xtics\nset ytics\nset size "
+                        "nosquare\nset grid nopolar\nset grid\nunset title\nunset output\n");
+}
+
 ms_status ms_report_script(ms_report *r, const char *dir, ms_report_text *out, ms_error *err) {
   for (const char *s = dir; *s; s++)
     if (*s == '\'' || *s == '\\' || (unsigned char)*s < 0x20)
@@ -764,6 +931,10 @@ ms_status ms_report_script(ms_report *r, const char *dir, ms_report_text *out, m
   ms_status st = MS_OK;
   for (int k = 0; st == MS_OK && k < r->n_plots; k++) {
     const rp_plot *p = &r->plots[k];
+    if (p->kind == MS_REPORT_PLOT_CAPABILITY) {
+      script_capability(out, r, dir, k);
+      continue;
+    }
     if (p->c != have && (st = read_series(r, p->c, &S, err)) != MS_OK) break;
     have = p->c;
     ms_report_text_printf(out, "set output '");
@@ -951,6 +1122,7 @@ static void html_plots(ms_report_text *t, const ms_report *r, const char *const 
   int last_group = -1;
   for (int k = 0; k < r->n_plots; k++) {
     const rp_plot *p = &r->plots[k];
+    if (p->kind == MS_REPORT_PLOT_CAPABILITY) continue;
     const rp_case *c = &r->cases[p->c];
     if (c->group != last_group) {
       ms_report_text_printf(t, "<h3>");
@@ -967,6 +1139,38 @@ static void html_plots(ms_report_text *t, const ms_report *r, const char *const 
     ms_report_text_html(t, r->designs[c->design]);
     ms_report_text_printf(t, ", replicate %d, case %s</figcaption>\n</figure>\n", c->replicate,
                           c->id);
+  }
+}
+
+static void html_capability(ms_report_text *t, const ms_report *r, const char *const *svgs,
+                            int n_svgs) {
+  if (!r->cap) return;
+  ms_report_text_printf(t,
+                        "<h2>DP capability</h2>\n<p class=\"note\">Level 1 (static force "
+                        "balance against each design's allocator, DNV-ST-0111's environment "
+                        "table), intact, as <code>mobshift capability</code> computes it from "
+                        "the design's files; the time-domain (Level 3) polar and failure "
+                        "groups: <code>mobshift capability --level 3 --failure "
+                        "...</code>.</p>\n");
+  for (int k = 0; k < r->n_plots; k++) {
+    if (r->plots[k].kind != MS_REPORT_PLOT_CAPABILITY) continue;
+    ms_report_text_printf(t, "<figure class=\"plot capability\">\n");
+    if (k < n_svgs && svgs[k])
+      text_put(t, svgs[k], strlen(svgs[k]));
+    else
+      ms_report_text_printf(t, "<p class=\"note\">(plot %d was not made)</p>", k);
+    ms_report_text_printf(t,
+                          "\n<figcaption>capability polar of %d design%s</figcaption>\n"
+                          "</figure>\n",
+                          r->n_cap, r->n_cap == 1 ? "" : "s");
+  }
+  for (int d = 0; d < r->n_designs; d++) {
+    if (r->cap_ok[d]) continue;
+    ms_report_text_printf(t, "<p class=\"note\">");
+    ms_report_text_html(t, r->designs[d]);
+    ms_report_text_printf(t, ": ");
+    ms_report_text_html(t, r->cap_note[d]);
+    ms_report_text_printf(t, "</p>\n");
   }
 }
 
@@ -999,6 +1203,7 @@ ms_status ms_report_html(const ms_report *r, const char *const *svgs, int n_svgs
   html_cases(out, r);
   html_tables(out, r);
   html_plots(out, r, svgs, n_svgs);
+  html_capability(out, r, svgs, n_svgs);
   html_failed(out, r);
   ms_report_text_printf(out, "</body>\n</html>\n");
   if (out->failed) return ms_error_set(err, MS_ERR_NOMEM, "out of memory");

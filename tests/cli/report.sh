@@ -2,8 +2,9 @@
 # mobshift report: the small plan (models/plans/small.yaml, 20 cases, every one
 # recorded) into a store, its report: well-formed HTML (python3 html.parser, every
 # element closed in order), one table per environment variant (5) with every design in
-# the header and every stored metric as a row "name [unit]", the best cells marked, 40
-# inline <svg> plots (a footprint and an error series per recorded case), nothing
+# the header and every stored metric as a row "name [unit]", the best cells marked, 41
+# inline <svg> plots (a footprint and an error series per recorded case, and the
+# designs' DP capability polar; for the MOB plan, none: a MOB design is noted), nothing
 # external (no script, link, src or http reference); a missing gnuplot and one that
 # hangs (killed with its process group at --timeout) are clear errors leaving no file;
 # usage errors exit 2. Then headless Chromium: the rendered DOM holds the tables and the
@@ -37,7 +38,7 @@ die() { echo "FAIL: $*" >&2; fail=1; }
 "$bin" report "$dir/small.db" -o "$dir/report.html" 2> "$dir/err"
 rc=$?
 [ $rc -eq 0 ] || die "report: exit $rc: $(cat "$dir/err")"
-grep -q 'plan small: 20 cases (20 done, 0 failed), 2 designs, 5 tables, 40 plots' "$dir/err" ||
+grep -q 'plan small: 20 cases (20 done, 0 failed), 2 designs, 5 tables, 41 plots' "$dir/err" ||
   die "summary line: $(cat "$dir/err")"
 ls "$dir"/report.html.part > /dev/null 2>&1 && die "a .part left beside the report"
 
@@ -111,8 +112,8 @@ if p.external:
     errors.append(f"external references: {p.external[:5]}")
 if p.tables != 5:
     errors.append(f"{p.tables} moe tables, expected 5")
-if p.svg != 40:
-    errors.append(f"{p.svg} svg plots, expected 40")
+if p.svg != 41:
+    errors.append(f"{p.svg} svg plots, expected 41")
 if p.best < 5:
     errors.append(f"only {p.best} best cells marked")
 con = sqlite3.connect(db)
@@ -164,6 +165,10 @@ done
 [ "$(grep -c '<figure class="plot bridge">' "$dir/mob.html")" -eq 1 ] || die "MOB report: no bridge plot"
 [ "$(grep -o '<svg' "$dir/mob.html" | wc -l)" -eq 3 ] || die "MOB report: svgs"
 grep -q "distance 2-3" "$dir/mob.html" || die "MOB report: bridge plot without the second pair"
+grep -q "mob3: a MOB design: the polar is computed for one module" "$dir/mob.html" ||
+  die "MOB report: no note on the MOB design's capability"
+grep -q '<figure class="plot capability">' "$dir/report.html" || die "report: no capability polar"
+grep -q "Level 1 (static), intact" "$dir/report.html" || die "report: capability polar untitled"
 
 # --- gnuplot missing, or hanging: a clear error, no file
 "$bin" report "$dir/small.db" -o "$dir/nognu.html" --gnuplot "$dir/no-such-gnuplot" 2> "$dir/err"
@@ -203,7 +208,7 @@ else
     echo "SKIP: $chrome cannot run here (exit $crc): $(tail -2 "$dir/chrome_err")"
   else
     [ "$(grep -o '<table class="moe">' "$dir/dom.html" | wc -l)" -eq 5 ] || die "rendered DOM: tables"
-    [ "$(grep -o '<svg' "$dir/dom.html" | wc -l)" -eq 40 ] || die "rendered DOM: svgs"
+    [ "$(grep -o '<svg' "$dir/dom.html" | wc -l)" -eq 41 ] || die "rendered DOM: svgs"
     timeout 90 "$chrome" "${flags[@]}" --screenshot="$dir/shot.png" "file://$dir/report.html" > /dev/null 2>> "$dir/chrome_err" ||
       die "screenshot: $(tail -2 "$dir/chrome_err")"
     python3 - "$dir/shot.png" <<'EOF' || fail=1

@@ -212,15 +212,23 @@ static void store_report(void **state) {
   assert_int_equal(info.n_groups, 5); /* calm and the 2 x 2 grid */
   assert_int_equal(info.n_metrics, 3);
   assert_int_equal(info.n_recorded, 5); /* the environment is `record: true` */
-  /* three cases have a series: 2 modules (and a bridge) in one, 1 in the others */
-  assert_int_equal(info.n_plots, 3 + 2 + 2);
+  /* three cases have a series: 2 modules (and a bridge) in one, 1 in the others; then
+   * the designs' capability polar (both designs' files read: one plot) */
+  assert_int_equal(info.n_plots, 3 + 2 + 2 + 1);
   assert_int_equal(info.has_mob, 1);
 
   ms_report_text t;
   ms_report_text_init(&t);
   assert_int_equal(ms_report_script(r, "/tmp/d'x", &t, &err), MS_ERR_ARG);
   assert_int_equal(ms_report_script(r, "/tmp/plots", &t, &err), MS_OK);
-  assert_int_equal(count(t.s, "set output '/tmp/plots/plot_"), 7);
+  assert_int_equal(count(t.s, "set output '/tmp/plots/plot_"), 8);
+  /* the polar: both designs (the overrides touch the controller only, so the same
+   * allocator: the same Beaufort numbers in both columns, as mobshift capability gives
+   * for the shipped module: 11 from ahead, 10 on the beam - docs/capability.md) */
+  assert_non_null(strstr(t.s, "set output '/tmp/plots/plot_7.svg'\nset polar"));
+  assert_non_null(strstr(t.s, "$cap7 << EOD\n0 11 11\n10 11 11\n"));
+  assert_non_null(strstr(t.s, "\n90 10 10\n"));
+  assert_non_null(strstr(t.s, "title 'builtin', $cap7 using 1:3"));
   /* shown by group (calm first), design, replicate */
   const char *a = strstr(t.s, calm[0][0]->id), *b = strstr(t.s, calm[1][1]->id),
              *g = strstr(t.s, grid->id);
@@ -236,7 +244,7 @@ static void store_report(void **state) {
 
   const char *svgs[3] = {"<svg id=\"p0-a\"></svg>", NULL, "<svg id=\"p2-a\"></svg>"};
   ms_report_text_init(&t);
-  assert_int_equal(ms_report_html(r, svgs, 8, &t, &err), MS_ERR_ARG); /* 7 plots */
+  assert_int_equal(ms_report_html(r, svgs, 9, &t, &err), MS_ERR_ARG); /* 8 plots */
   assert_int_equal(ms_report_html(r, svgs, 3, &t, &err), MS_OK);
   const char *h = t.s;
   assert_true(!strncmp(h, "<!DOCTYPE html>", 15));
@@ -251,6 +259,8 @@ static void store_report(void **state) {
   assert_int_equal(count(h, "class=\"best\""), 2);
   assert_int_equal(count(h, "<svg"), 2);
   assert_non_null(strstr(h, "(plot 1 was not made)"));
+  assert_non_null(strstr(h, "<h2>DP capability</h2>"));
+  assert_non_null(strstr(h, "(plot 7 was not made)"));
   assert_non_null(strstr(h, "boom &lt;at&gt; step 3"));
   assert_non_null(strstr(h, "fp1_stop / test_sea / calm"));
   /* designs' done counts per status: builtin 3 done, soft 2 done and 1 failed */
@@ -274,7 +284,7 @@ static void store_report(void **state) {
   d.max_cases = 2;
   assert_int_equal(ms_report_load(db_path, &d, NULL, NULL, &r, &err), MS_OK);
   ms_report_info_get(r, &info);
-  assert_int_equal(info.n_plots, 3 + 2);
+  assert_int_equal(info.n_plots, 3 + 2 + 1);
   assert_int_equal(info.n_recorded, 5);
   ms_report_text_init(&t);
   assert_int_equal(ms_report_script(r, "/tmp/plots", &t, &err), MS_OK);
@@ -283,12 +293,16 @@ static void store_report(void **state) {
   assert_null(strstr(t.s, calm[1][1]->id));
   ms_report_text_free(&t);
   ms_report_free(r);
-  /* max_cases 0: nothing plotted */
+  /* max_cases 0 and no capability: nothing plotted */
   d = ms_report_def_default();
-  d.max_cases = 0;
+  d.max_cases = 0, d.capability = 0;
   assert_int_equal(ms_report_load(db_path, &d, NULL, NULL, &r, &err), MS_OK);
   ms_report_info_get(r, &info);
   assert_int_equal(info.n_plots, 0);
+  ms_report_text_init(&t);
+  assert_int_equal(ms_report_html(r, NULL, 0, &t, &err), MS_OK);
+  assert_null(strstr(t.s, "DP capability"));
+  ms_report_text_free(&t);
   ms_report_free(r);
   assert_int_equal(ms_report_load("/nonexistent/x.db", NULL, NULL, NULL, &r, &err),
                    MS_ERR_NOTFOUND);
