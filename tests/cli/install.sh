@@ -31,13 +31,16 @@ test "$(readlink "$P/lib/libmobshift.so.0")" = libmobshift.so.0.1.0
 diff "$out/headers.src" "$out/headers.inst" || fail "installed headers differ from include/mobshift"
 readelf -d "$P/lib/libmobshift.so.0.1.0" | grep -q 'SONAME.*\[libmobshift.so.0\]' || fail "soname"
 
-# ---- exports: every dynamic symbol is named by the public headers' export list, and
+# ---- exports: the dynamic symbols are exactly the public headers' export list, and
 # the archive's other global functions (layer-internal, e.g. the YAML helpers) are not
 nm -D --defined-only "$P/lib/libmobshift.so.0.1.0" | awk '{print $3}' | sort > "$out/exported"
 grep -o 'ms_[a-z0-9_]*;' "$build/mobshift.map" | tr -d ';' | sort > "$out/declared"
 test "$(grep -c . "$out/exported")" -gt 100 || fail "too few exports"
 extra=$(comm -23 "$out/exported" "$out/declared")
 test -z "$extra" || fail "exported but not public: $extra"
+# and every public declaration has its definition in the library (not in apps/)
+missing=$(comm -13 "$out/exported" "$out/declared")
+test -z "$missing" || fail "declared in include/mobshift but not in libmobshift.so: $missing"
 nm -g --defined-only "$P/lib/libmobshift.a" 2> /dev/null | awk '$2 == "T" {print $3}' | sort -u \
   | comm -23 - "$out/declared" > "$out/internal"
 test "$(grep -c . "$out/internal")" -gt 10 || fail "no internal functions found in the archive"
