@@ -253,6 +253,26 @@ static int write_data(const ms_run_table *t, const ms_plot_columns *used, const 
   return ok;
 }
 
+/* A previous plot's figures in out (of these modules and bridges, either format) and its
+ * ranges.csv removed, so that no old figure stays beside the new ones (docs/cli.md). */
+static int remove_stale(const see_run *r, const char *out) {
+  static const char *const formats[] = {"svg", "png"};
+  char names[SEE_MAX_MODULES * 16 * 2 + SEE_MAX_BRIDGES * 2 + 1][96];
+  const char *list[sizeof names / sizeof names[0]];
+  int n = 0;
+  for (int f = 0; f < 2; f++) {
+    for (int k = 0; k < r->n_modules; k++)
+      for (int i = 0; ms_plot_kind_name(i) && i < 16; i++)
+        snprintf(names[n++], sizeof names[0], "%s%s%s.%s", r->module_name[k],
+                 r->module_name[k][0] ? "_" : "", ms_plot_kind_name(i), formats[f]);
+    for (int j = 0; j < r->n_bridges; j++)
+      snprintf(names[n++], sizeof names[0], "%s_motion.%s", r->bridge_name[j], formats[f]);
+  }
+  snprintf(names[n++], sizeof names[0], "ranges.csv");
+  for (int i = 0; i < n; i++) list[i] = names[i];
+  return ms_cli_remove_stale("plot", out, list, n);
+}
+
 static int make_plots(see_run *r, const plot_opts *o, const char *out) {
   const char *tmp = getenv("TMPDIR");
   ms_plot_module mods[SEE_MAX_MODULES];
@@ -260,7 +280,7 @@ static int make_plots(see_run *r, const plot_opts *o, const char *out) {
   plot_paths *paths = malloc(sizeof *paths);
   if (!paths) return fprintf(stderr, "mobshift plot: out of memory\n"), 1;
   int rc = 1;
-  if (!plot_inputs(r, tmp, mods, br, paths)) goto done;
+  if (!remove_stale(r, out) || !plot_inputs(r, tmp, mods, br, paths)) goto done;
   ms_plot_def def = ms_plot_def_default();
   def.out_dir = tmp, def.format = o->format, def.warmup = r->warmup;
   def.watch[0] = o->watch[0], def.watch[1] = o->watch[1];

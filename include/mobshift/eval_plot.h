@@ -150,6 +150,9 @@ ms_plot_def ms_plot_def_default(void);
 ms_status ms_plot_script(const ms_plot_def *def, ms_plot_module *mods, int n_mods,
                          ms_plot_bridge *bridges, int n_bridges, ms_report_text *script,
                          ms_report_text *names, ms_error *err);
+/* The i-th kind of a module's figure ("pose", "errors", ...; i from 0), NULL past the
+ * last: a figure's file is [MODULE_]KIND.FORMAT; a bridge's is BRIDGE_motion.FORMAT. */
+const char *ms_plot_kind_name(int i);
 /* The columns used of t (header and every row, comma-separated) into out. */
 ms_status ms_plot_data_write(const ms_run_table *t, const ms_plot_columns *used,
                              ms_report_text *out, ms_error *err);

@@ -11,6 +11,14 @@
 
 static const double PI = 3.14159265358979323846;
 
+static const char *const kinds[] = {"pose",   "errors", "footprint", "heading",
+                                    "forces", "loads",  "thrust",    "azimuth",
+                                    "power",  "buses",  "spectra"};
+
+const char *ms_plot_kind_name(int i) {
+  return i >= 0 && i < (int)(sizeof kinds / sizeof kinds[0]) ? kinds[i] : NULL;
+}
+
 ms_plot_def ms_plot_def_default(void) {
   ms_plot_def d;
   memset(&d, 0, sizeof d);

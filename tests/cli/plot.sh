@@ -4,8 +4,9 @@
 # every figure its data allow exists and is valid SVG (python3's XML parser), the mode
 # change is in the time axes' legend, the data gnuplot read after the warm-up (its stats,
 # ranges.csv) have the summary's maxima (radial and heading error, power; a bridge's
-# relative vertical motion), PNG output, and the errors: usage (exit 2), no run, a bad
-# CSV (file:line:col), no gnuplot (exit 1, no figure written).
+# relative vertical motion), PNG output, no figure of a previous plot left, and the
+# errors: usage (exit 2), no run, a bad CSV (file:line:col), no gnuplot (exit 1, no
+# figure written).
 # $1 = mobshift binary, $2 = source dir, $3 = scratch dir.
 set -u
 bin=$1 src=$(cd "$2" && pwd) dir=$3
@@ -121,6 +122,11 @@ printf 't[s],x[m]\n0,1\n0.5,zz\n' > "$dir/bad/timeseries.csv"
 "$bin" plot "$dir/one" -o "$dir/nognu" --gnuplot "$dir/no-such-gnuplot" 2> "$dir/err"
 [ $? -eq 1 ] && grep -q 'cannot run .*no-such-gnuplot' "$dir/err" || die "no gnuplot: $(cat "$dir/err")"
 [ -n "$(ls -A "$dir/nognu" 2> /dev/null)" ] && die "a failed plot left files: $(ls "$dir/nognu")"
+
+# --- nothing stale: again without --model, the old spectra figure goes
+"$bin" plot "$dir/one" 2> "$dir/err" || die "second plot: $(cat "$dir/err")"
+[ -e "$dir/one/plots/spectra.svg" ] && die "a previous plot's spectra.svg left beside the new figures"
+[ -e "$dir/one/plots/pose.svg" ] || die "second plot: no pose.svg"
 
 [ $fail -eq 0 ] && echo "plot: ok"
 exit $fail
