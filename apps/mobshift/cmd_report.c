@@ -22,7 +22,7 @@
 
 static const char *const usage_text =
     "usage: mobshift report RESULTS.db -o REPORT.html [--max-cases N] [--gnuplot PROG]\n"
-    "                       [--timeout T]\n";
+    "                       [--timeout T] [--quiet]\n";
 
 static double now_s(void) {
   struct timespec t;
@@ -32,11 +32,13 @@ static double now_s(void) {
 
 typedef struct progress_ctx {
   double t0, last; /* [s] */
+  int quiet;
 } progress_ctx;
 
 /* A line every 2 s while a large store is read. */
 static void progress(long done, long total, void *user) {
   progress_ctx *p = user;
+  if (p->quiet) return;
   double t = now_s();
   if (t - p->last < 2.0 && done < total) return;
   if (t - p->t0 < 2.0) return; /* a small store says nothing */
@@ -96,15 +98,15 @@ typedef struct report_opts {
   const char *db, *out, *gnuplot;
   long max_cases;
   double timeout; /* [s] */
+  int quiet;      /* no progress or closing line on stderr */
 } report_opts;
 
-enum { REP_OUTPUT, REP_GNUPLOT, REP_MAX_CASES, REP_TIMEOUT };
+enum { REP_OUTPUT, REP_GNUPLOT, REP_MAX_CASES, REP_TIMEOUT, REP_QUIET };
 
-static const ms_cli_opt report_opts_table[] = {{"--output", "-o", 1, REP_OUTPUT},
-                                               {"--gnuplot", NULL, 1, REP_GNUPLOT},
-                                               {"--max-cases", NULL, 1, REP_MAX_CASES},
-                                               {"--timeout", NULL, 1, REP_TIMEOUT},
-                                               {NULL, NULL, 0, 0}};
+static const ms_cli_opt report_opts_table[] = {
+    {"--output", "-o", 1, REP_OUTPUT},       {"--gnuplot", NULL, 1, REP_GNUPLOT},
+    {"--max-cases", NULL, 1, REP_MAX_CASES}, {"--timeout", NULL, 1, REP_TIMEOUT},
+    {"--quiet", NULL, 0, REP_QUIET},         {NULL, NULL, 0, 0}};
 
 /* 0 ok, else the exit status (2: usage). */
 static int parse_args(int argc, char **argv, report_opts *o, int *help) {
@@ -127,6 +129,9 @@ static int parse_args(int argc, char **argv, report_opts *o, int *help) {
         break;
       case REP_GNUPLOT:
         o->gnuplot = a.value;
+        break;
+      case REP_QUIET:
+        o->quiet = 1;
         break;
       case REP_MAX_CASES:
         if (!ms_cli_parse_long("report", a.opt, a.value, 0, 100000, &o->max_cases)) return 2;
@@ -159,7 +164,7 @@ static int make_plots(ms_report *r, const report_opts *o, int n, char **svgs) {
   if (f && fclose(f) != 0) ok = 0;
   ms_report_text_free(&t);
   if (!ok) return fprintf(stderr, "mobshift report: cannot write %s\n", script), 1;
-  fprintf(stderr, "mobshift report: %d plots by %s\n", n, o->gnuplot);
+  if (!o->quiet) fprintf(stderr, "mobshift report: %d plots by %s\n", n, o->gnuplot);
   int rc = run_gnuplot(o->gnuplot, script, errp, o->timeout);
   for (int k = 0; rc == 0 && k < n; k++) {
     char path[MS_CLI_PATH_MAX + 32];
@@ -179,7 +184,7 @@ static int make_plots(ms_report *r, const report_opts *o, int n, char **svgs) {
 }
 
 int ms_cmd_report(int argc, char **argv) {
-  report_opts o = {NULL, NULL, "gnuplot", 24, 120.0};
+  report_opts o = {NULL, NULL, "gnuplot", 24, 120.0, 0};
   int help = 0, rc = parse_args(argc, argv, &o, &help);
   if (help) {
     printf(
@@ -199,6 +204,7 @@ int ms_cmd_report(int argc, char **argv) {
         "  --gnuplot PROG     gnuplot for the plots (default gnuplot)\n"
         "  --timeout T        gnuplot's wall-clock limit: seconds or 90s, 5min (default\n"
         "                     120)\n"
+        "  --quiet            no progress or closing line on stderr\n"
         "  -h, --help         this help\n\n"
         "Every option also as --opt=value.\n"
         "exit status: 0 ok; 1 a bad store, a failed plot or a write error; 2 usage; 128+N\n"
@@ -211,7 +217,7 @@ int ms_cmd_report(int argc, char **argv) {
   def.max_cases = (int)o.max_cases;
   ms_report *r = NULL;
   ms_error err;
-  progress_ctx pc = {now_s(), 0.0};
+  progress_ctx pc = {now_s(), 0.0, o.quiet};
   if (ms_report_load(o.db, &def, progress, &pc, &r, &err) != MS_OK)
     return fprintf(stderr, "mobshift report: %s\n", err.message), 1;
   ms_report_info info;
@@ -241,11 +247,13 @@ int ms_cmd_report(int argc, char **argv) {
   if (!ms_cli_out_open(&f, "report", o.out)) goto done;
   fwrite(html.s, 1, html.len, f.f);
   if (!ms_cli_out_ok(&f, "report") || !ms_cli_out_commit(&f, "report")) goto done;
-  fprintf(stderr,
-          "mobshift report: plan %s: %ld cases (%ld done, %ld failed), %d designs, %d tables, "
-          "%d plots -> %s\n",
-          info.plan, info.n_cases, info.n_done, info.n_failed, info.n_designs, info.n_groups,
-          info.n_plots, o.out);
+  if (!o.quiet)
+    fprintf(
+        stderr,
+        "mobshift report: plan %s: %ld cases (%ld done, %ld failed), %d designs, %d tables, "
+        "%d plots -> %s\n",
+        info.plan, info.n_cases, info.n_done, info.n_failed, info.n_designs, info.n_groups,
+        info.n_plots, o.out);
   rc = 0;
 done:
   ms_cli_out_discard(&f);
