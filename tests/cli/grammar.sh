@@ -101,6 +101,14 @@ status 0 plan merge a.db b.db --output=merged.db
 status 0 report a.db --output=r.html --max-cases=0 --timeout=2min
 status 0 report a.db -or2.html --max-cases 0 --timeout 120 # -oVALUE, as getopt
 cmp -s r.html r2.html || die "report: -oFILE and --output=FILE differ"
+# --quiet is silence on stderr wherever it is given
+for c in "simulate $mod --env $env --duration 10 --out q1" "run $mod --env $env --duration 10 --warmup 0 --out q2" \
+  "shift osc.hs --code bytecode --until 1 --progress" "capability $mod" "plan run tiny.yaml --db q.db" \
+  "report a.db -o q.html --max-cases 0"; do
+  # shellcheck disable=SC2086
+  status 0 $c --quiet
+  [ ! -s last.err ] || die "$c --quiet said: $(head -2 last.err)"
+done
 
 # --- '-' is standard output where a file is written ---------------------------------
 "$bin" shift osc.hs --code bytecode --until 1 --quiet --dump - | head -1 | grep -q '^t\[s\],type,id,x,v$' ||
