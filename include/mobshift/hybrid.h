@@ -253,8 +253,11 @@ typedef enum ms_choice {
 typedef enum ms_sweep {
   MS_SWEEP_CONTINUE = 0, /* after a collective transition the sweep goes on with the
                             next component (linear in the number of components) */
-  MS_SWEEP_RESTART       /* it starts again from the first component, as the 1998
-                            run-time did (mutex then alternates requests 0 and 1) */
+  MS_SWEEP_RESTART       /* the 1998 run-time's order (docs/kernel.md, "The 1998
+                            order"): newest component first, a mode's edges last
+                            declared first, starting again from the newest after
+                            every collective transition; the transitions whose guards
+                            were false are tried first at the next phase */
 } ms_sweep;
 
 typedef struct ms_world_def {
@@ -460,6 +463,14 @@ ms_status ms_tie_events(ms_eval *ev, ms_cid a, int event_a, ms_cid b, int event_
 /* Creates a component now (actions and setup): it exists for later reads of this
  * action; its initial values are set with ms_set, its setup runs after the transition. */
 ms_status ms_create(ms_eval *ev, const ms_type *t, ms_cid *out);
+/* The 1998 order (MS_SWEEP_RESTART) sweeps a component after every component created
+ * while its own creation was under way (SHIFT 1998 put a component into its live list
+ * only once its initial values and its setup had run). A front end that evaluates a
+ * new component's initial values in an action brackets that evaluation: begin returns
+ * a mark, end(c, mark) makes c the creator of the components created in between that
+ * have none yet. Setups are bracketed by the kernel itself. */
+uint64_t ms_create_scope_begin(const ms_eval *ev);
+void ms_create_scope_end(ms_eval *ev, ms_cid c, uint64_t mark);
 
 /* Fails the running callback with a message; returns a negative value to return. */
 int ms_fail(ms_eval *ev, ms_status status, const char *fmt, ...)

@@ -27,8 +27,8 @@ enum { REQ_ADD = 1, REQ_ONE, REQ_REF };
 
 typedef struct req {
   int kind;
-  uint32_t z;     /* REQ_ADD: the component that must join; REQ_REF: the one needing a partner */
-  int event;      /* event it must take (ADD) or that needs a partner (REF) */
+  uint32_t z; /* REQ_ADD: the component that must join; REQ_REF: the one needing a partner */
+  int event;  /* event it must take (ADD) or that needs a partner (REF) */
   uint32_t entry; /* REQ_ONE: the entry whose item chooses; REQ_REF: the referencing
                      component's slot */
   int item;
@@ -48,9 +48,9 @@ typedef struct choice {
   req r;
   int32_t set_entry; /* entry whose `one` choice the last alternative set, or -1 */
   int set_item;
-  uint32_t start; /* random start of a `one` choice */
-  bool pushed;    /* REQ_ADD: some alternative passed push_entry (structure and guard) */
-  bool cond;      /* REQ_ONE: a member was skipped for what P holds */
+  uint32_t start;  /* random start of a `one` choice */
+  bool pushed;     /* REQ_ADD: some alternative passed push_entry (structure and guard) */
+  bool cond;       /* REQ_ONE: a member was skipped for what P holds */
   int tried, dead; /* REQ_ONE: members tried; of them, failed for want of a usable edge */
 } choice;
 
@@ -84,6 +84,13 @@ static bool entry_has_label(const ms_world *w, uint32_t slot, int event) {
 static const hy_set *set_var(const ms_world *w, uint32_t slot, int var) {
   const hy_comp *p = &w->comps[slot];
   return &w->s[p->off[HY_CAT_S] + (size_t)p->type->vars[var].slot];
+}
+
+/* Has s a live member? (Destroyed ones stay until the sets are purged.) */
+static bool set_live(const ms_world *w, const hy_set *s) {
+  for (uint32_t m = 0; m < s->n; m++)
+    if (hy_comp_of(w, s->v[m])) return true;
+  return false;
 }
 
 static ms_cid link_var(const ms_world *w, uint32_t slot, int var) {
@@ -160,6 +167,23 @@ void hy_refs_set_added(ms_world *w, uint32_t owner, int var, ms_cid member) {
   w->comps[member.index].skip_mode = -1; /* its skip mask depends on its referencers */
 }
 
+void hy_refs_set_removed(ms_world *w, uint32_t owner, int var, ms_cid member) {
+  if (w->refs_dirty || !hy_comp_of(w, member) || member.index >= w->ref_head_cap) return;
+  const hy_comp *po = &w->comps[owner];
+  int32_t *link = &w->ref_head[member.index];
+  while (*link >= 0) {
+    hy_ref *r = &w->refs[*link];
+    bool drop = r->xslot == owner && r->xgen == po->gen &&
+                po->type->trans[r->tr].sync[r->item].kind == HY_SYNC_SET &&
+                po->type->trans[r->tr].sync[r->item].var == var;
+    if (drop)
+      *link = r->next; /* the entry stays in the array, unreachable */
+    else
+      link = &r->next;
+  }
+  w->comps[member.index].skip_mode = -1; /* its skip mask depends on its referencers */
+}
+
 /* Who points at whom: for every component, the edges of other components (in any of
  * their modes) whose synchronisation items designate it. Kept up to date without a
  * rebuild for creations, destructions (readers skip dead referencers) and set
@@ -224,7 +248,8 @@ static void pop_entries(ms_world *w, size_t n) {
 
 /* Guard of edge tr_index of slot, with the entry's temporaries (exists may bind them):
  * 1 true, 0 false, negative error. */
-static int eval_guard(ms_world *w, uint32_t slot, int tr_index, hy_entry *entry, bool *foreign) {
+static int eval_guard(ms_world *w, uint32_t slot, int tr_index, hy_entry *entry,
+                      bool *foreign) {
   const hy_trans *tr = trans_of(w, slot, tr_index);
   ms_eval ev;
   hy_eval_init(&ev, w, HY_PH_GUARD, NULL);
@@ -243,15 +268,51 @@ static int eval_guard(ms_world *w, uint32_t slot, int tr_index, hy_entry *entry,
   return r != 0;
 }
 
+/* A potential transition found: into the record of the component being visited by
+ * the 1998 sweep (sweep98 puts the records together at its end), else straight into
+ * the set (a search from the set's own iteration, phase98). */
+static ms_status pot98(ms_world *w, uint32_t slot, int tr) {
+  if (!w->visiting98) return hy_pot_insert(w, slot, tr);
+  if (hy_grow((void **)&w->rec98, &w->caprec98, w->nrec98 + 1, sizeof *w->rec98))
+    return hy_fail(w, MS_ERR_NOMEM, "out of memory");
+  w->rec98[w->nrec98++] = (hy_pot){slot, w->comps[slot].gen, tr, -1, false};
+  return MS_OK;
+}
+
+/* The visit under way looked at y's state: a change of y repeats it (strong: any
+ * change; else a false guard of y: its numbers or its mode). */
+static ms_status dep98(ms_world *w, uint32_t y, bool strong) {
+  const uint32_t x = w->visiting98;
+  if (!x || y == x) return MS_OK;
+  hy_comp *p = &w->comps[y];
+  if (p->dep_stamp != w->sweep98_stamp) {
+    p->dep_stamp = w->sweep98_stamp;
+    p->dep_head[0] = p->dep_head[1] = -1;
+  }
+  const uint32_t visit = w->comps[x].visit98;
+  const int32_t head = p->dep_head[strong];
+  if (head >= 0 && w->dep98[head].x == x && w->dep98[head].visit == visit) return MS_OK;
+  if (hy_grow((void **)&w->dep98, &w->capdep98, w->ndep98 + 1, sizeof *w->dep98))
+    return hy_fail(w, MS_ERR_NOMEM, "out of memory");
+  w->dep98[w->ndep98] = (hy_dep98){x, visit, head};
+  p->dep_head[strong] = (int32_t)w->ndep98++;
+  return MS_OK;
+}
+
 /* Adds (slot, tr) to P if its structure allows and its guard holds: 1 added, 0 not,
- * negative on error. */
-static int push_entry(ms_world *w, uint32_t slot, int tr_index) {
+ * negative on error. In the 1998 order a guard found false joins the potential
+ * transitions, as the 1998 search's find_transition and find_backlink_transition did
+ * (run-time/discrete.c). */
+static int push_entry_guarded(ms_world *w, uint32_t slot, int tr_index, const hy_entry *known) {
   const hy_trans *tr = trans_of(w, slot, tr_index);
   for (int j = 0; j < tr->nsync; j++) {
     const hy_sync *sy = &tr->sync[j];
-    if (sy->kind == HY_SYNC_LINK && !link_var(w, slot, sy->var).gen) return 0;
-    if (sy->kind == HY_SYNC_SET && sy->rule == MS_SYNC_ONE && set_var(w, slot, sy->var)->n == 0)
+    if ((sy->kind == HY_SYNC_LINK && !link_var(w, slot, sy->var).gen) ||
+        (sy->kind == HY_SYNC_SET && sy->rule == MS_SYNC_ONE &&
+         !set_live(w, set_var(w, slot, sy->var)))) {
+      if (dep98(w, slot, true) != MS_OK) return w->status;
       return 0;
+    }
   }
   if (hy_grow((void **)&w->P, &w->capP, w->nP + 1, sizeof *w->P))
     return hy_fail(w, MS_ERR_NOMEM, "out of memory");
@@ -263,15 +324,33 @@ static int push_entry(ms_world *w, uint32_t slot, int tr_index) {
   e->tr = tr_index;
   w->pmark[slot] = w->pstamp;
   w->pindex[slot] = (int32_t)idx;
-  if (tr->guard) {
-    int r = eval_guard(w, slot, tr_index, e, NULL);
+  if (known) { /* its guard held, binding these temporaries */
+    for (int j = 0; j < tr->ntemps; j++) e->temps[j] = known->temps[j];
+  } else if (tr->guard) {
+    int r = eval_guard(w, slot, tr_index, e, w->visiting98 ? &w->visit_foreign98 : NULL);
     if (r < 0) return r;
     if (r == 0) {
       pop_entries(w, idx);
+      if (w->in_sweep98 &&
+          (pot98(w, slot, tr_index) != MS_OK || dep98(w, slot, false) != MS_OK))
+        return w->status;
       return 0;
     }
   }
+  if (dep98(w, slot, true) != MS_OK) return w->status;
   return 1;
+}
+
+static int push_entry(ms_world *w, uint32_t slot, int tr_index) {
+  return push_entry_guarded(w, slot, tr_index, NULL);
+}
+
+/* The order in which a mode's edges are tried: declaration order, or in the 1998
+ * order the reverse (the 1998 compiler listed a mode's outgoing transitions so,
+ * compute_outgoing_transitions in compiler/generate.c, and the run-time tried them in
+ * that list's order). */
+static int mode_edge(const ms_world *w, const hy_mode *md, int k) {
+  return w->def.sweep == MS_SWEEP_RESTART ? md->trans[md->ntrans - 1 - k] : md->trans[k];
 }
 
 /* Does referencing component x, as it stands in P, take an edge that points at z's
@@ -342,7 +421,7 @@ static int next_requirement(ms_world *w, cursor *c, req *r) {
             if (k) return k;
           }
         } else {
-          if (set_var(w, x, sy->var)->n == 0) return -1;
+          if (!set_live(w, set_var(w, x, sy->var))) return -1;
           ms_cid ch = E->one[c->item];
           if (!ch.gen) {
             *r = (req){REQ_ONE, 0, sy->event, c->e, c->item};
@@ -397,10 +476,11 @@ static int next_alternative(ms_world *w, choice *cp) {
   if (++w->search_nodes > w->def.search_limit) return too_big(w, w->P[0].slot);
   cp->set_entry = -1;
   if (r->kind == REQ_ADD) {
+    if (dep98(w, r->z, true) != MS_OK) return w->status;
     const hy_comp *p = &w->comps[r->z];
     const hy_mode *md = &p->type->modes[p->mode];
     while (cp->alt < md->ntrans) {
-      int tr = md->trans[cp->alt++];
+      int tr = mode_edge(w, md, cp->alt++);
       if (!has_label(&p->type->trans[tr], r->event)) continue;
       int k = push_entry(w, r->z, tr);
       if (k > 0) cp->pushed = true;
@@ -431,6 +511,7 @@ static int next_alternative(ms_world *w, choice *cp) {
    * that points at z's event. */
   ms_cid zc = hy_cid_of(w, r->z);
   const uint32_t x = r->entry;
+  if (dep98(w, x, true) != MS_OK || dep98(w, r->z, true) != MS_OK) return w->status;
   const hy_comp *px = &w->comps[x];
   int idx = 0;
   for (int32_t q = w->ref_head[r->z]; q >= 0; q = w->refs[q].next) {
@@ -494,18 +575,24 @@ static bool unconditional(const ms_world *w, const cursor *c) {
   return sy->kind == HY_SYNC_LINK || sy->rule == MS_SYNC_ALL;
 }
 
-/* Builds a collective transition starting with (slot, tr): 1 found (in w->P), 0 none. */
-static int find_collective(ms_world *w, search *S, uint32_t slot, int tr) {
+/* Builds a collective transition starting with (slot, tr): 1 found (in w->P), 0 none.
+ * known: NULL, or the entry with which the caller found its guard true (it is not
+ * evaluated again; its temporaries are taken). */
+static int find_collective(ms_world *w, search *S, uint32_t slot, int tr,
+                           const hy_entry *known) {
   if (++w->pstamp == 0) {
     memset(w->pmark, 0, w->pmark_cap * sizeof *w->pmark);
     w->pstamp = 1;
   }
   w->nP = 0;
   w->search_nodes = 0;
-  hy_sets_fresh(w);
+  /* The search skips destroyed members (set_live, the loops over members): purging
+   * every set after each exit would cost the world's size per exit. A random `one`
+   * draws its start among the members, dead ones included, so it needs them gone. */
+  if (w->def.choice == MS_CHOICE_RANDOM) hy_sets_fresh(w);
   /* lone edges (no labels, no items) never come here: hy_discrete_phase takes them */
   if (w->refs_dirty && build_refs(w) != MS_OK) return w->status;
-  int k = push_entry(w, slot, tr);
+  int k = push_entry_guarded(w, slot, tr, known);
   if (k <= 0) return k;
   S->n = 0;
   cursor c = {0, 0, 0, 0};
@@ -642,6 +729,10 @@ static bool over_instant_limit(ms_world *w) {
              (double)w->def.max_transitions_per_instant * (double)(w->instant_live + 1);
 }
 
+static void claim_created(ms_world *w, uint32_t creator, uint64_t mark);
+static ms_status note_writes98(ms_world *w);
+static ms_status note_members98(ms_world *w);
+
 ms_status hy_run_setup(ms_world *w, uint32_t slot) {
   size_t base = w->created.n;
   if (hy_list_push(&w->created, slot)) return hy_fail(w, MS_ERR_NOMEM, "out of memory");
@@ -675,21 +766,24 @@ ms_status hy_run_setup(ms_world *w, uint32_t slot) {
     hy_eval_init(&ev, w, HY_PH_ACTION, NULL);
     ev.self = s;
     ev.entry = &scratch;
+    const uint64_t mark = w->next_seq;
     int r = p->type->setup(&ev, p->type->setup_user);
+    claim_created(w, s, mark); /* what the setup created came before it in 1998 */
     if (w->status != MS_OK) return w->status;
     if (r < 0) {
       char lab[96];
       return hy_fail(w, MS_ERR_CALLBACK, "setup of %s failed at t=%.17g",
                      hy_comp_label(w, s, lab, sizeof lab), w->t);
     }
-    if (hy_apply_writes(w) != MS_OK) return w->status;
+    if (note_writes98(w) != MS_OK || hy_apply_writes(w) != MS_OK) return w->status;
   }
   w->created.n = base;
   return MS_OK;
 }
 
 /* What the transition hooks are told about entry e (from: its mode before). */
-static void fill_info(const ms_world *w, const hy_entry *e, int from, ms_transition_info *info) {
+static void fill_info(const ms_world *w, const hy_entry *e, int from,
+                      ms_transition_info *info) {
   const hy_comp *p = &w->comps[e->slot];
   info->component = hy_cid_of(w, e->slot);
   info->type = p->type;
@@ -737,6 +831,7 @@ static ms_status take_collective(ms_world *w) {
                      hy_comp_label(w, e->slot, lab, sizeof lab), w->t);
     }
   }
+  if (note_writes98(w) != MS_OK || note_members98(w) != MS_OK) return w->status;
   /* Resets have no effect on variables defined algebraically in the *final* mode of
    * the transition (language.tex, Resets): the writes are applied in the target modes. */
   for (size_t i = 0; i < n; i++) {
@@ -759,6 +854,7 @@ static ms_status take_collective(ms_world *w) {
     if (tr->to == MS_MODE_EXIT) {
       hy_comp_destroy(w, e->slot);
       destroyed = true;
+      w->order98_dead = true;
     } else if (tr->to != from) {
       if (p->act >= 0) {
         const hy_mode *md = &p->type->modes[p->mode];
@@ -776,6 +872,7 @@ static ms_status take_collective(ms_world *w) {
     if (tr->to != MS_MODE_EXIT && zeno_record(w, e->slot) != MS_OK) return w->status;
   }
   w->ntransitions += (long)n;
+  w->ncollective++;
   w->instant_count += (long)n;
   /* Destroyed members leave the sets before anything reads them (hy_sets_fresh), not
    * after every transition: a set of N with exits every step would cost N each. Hooks
@@ -832,6 +929,361 @@ static int lone_guard(ms_world *w, uint32_t slot, int tr_index, hy_entry *scratc
   return eval_guard(w, slot, tr_index, scratch, foreign);
 }
 
+/* ------------------------------------------------------- the 1998 order -- */
+
+uint64_t ms_create_scope_begin(const ms_eval *ev) { return ev->w->next_seq; }
+
+/* Components created since mark (the tail of `order`, in creation order) without a
+ * creator get c: the innermost scope ends first, so nested creations keep theirs. */
+static void claim_created(ms_world *w, uint32_t creator, uint64_t mark) {
+  for (size_t i = w->order.n; i-- > 0;) {
+    hy_comp *p = &w->comps[w->order.v[i]];
+    if (p->seq < mark) break;
+    if (!p->creator98 && w->order.v[i] != creator) p->creator98 = creator;
+  }
+}
+
+void ms_create_scope_end(ms_eval *ev, ms_cid c, uint64_t mark) {
+  ms_world *w = ev->w;
+  if (hy_comp_of(w, c)) claim_created(w, c.index, mark);
+}
+
+/* Puts the components created since the last call into order98 where the 1998
+ * run-time's live list had them: a component was linked in at the end of its own
+ * creation, after its initial values and its setup had created (and linked) theirs
+ * (the create functions shic emits, compiler/generate.c), so the list is the
+ * post-order of the creation tree, roots in creation order. */
+static ms_status settle98(ms_world *w) {
+  if (w->link98_seq == w->next_seq) return MS_OK;
+  size_t j = w->order.n;
+  while (j > 0 && w->comps[w->order.v[j - 1]].seq >= w->link98_seq) j--;
+  const size_t n = w->order.n - j;
+  /* per position k: first child, next sibling, last child (UINT32_MAX: none) */
+  if (hy_grow((void **)&w->link98_scratch, &w->link98_cap, 3 * n + 1, sizeof(uint32_t)))
+    return hy_fail(w, MS_ERR_NOMEM, "out of memory");
+  uint32_t *first = w->link98_scratch, *next = first + n, *last = next + n;
+  for (size_t k = 0; k < n; k++) first[k] = next[k] = last[k] = UINT32_MAX;
+  /* Positions of the new components by slot: pindex is free between searches. */
+  if (ensure_marks(w) != MS_OK) return w->status;
+  for (size_t k = 0; k < n; k++) w->pindex[w->order.v[j + k]] = (int32_t)k;
+  for (size_t k = 0; k < n; k++) {
+    const hy_comp *p = &w->comps[w->order.v[j + k]];
+    const uint32_t c = p->creator98;
+    if (!c || !w->comps[c].alive || w->comps[c].seq < w->link98_seq) continue;
+    const uint32_t pk = (uint32_t)w->pindex[c];
+    if (last[pk] == UINT32_MAX)
+      first[pk] = (uint32_t)k;
+    else
+      next[last[pk]] = (uint32_t)k;
+    last[pk] = (uint32_t)k;
+  }
+  /* Post-order without recursion: `last` becomes the cursor over each node's children. */
+  for (size_t r = 0; r < n; r++) {
+    const hy_comp *p = &w->comps[w->order.v[j + r]];
+    const uint32_t c = p->creator98;
+    if (c && w->comps[c].alive && w->comps[c].seq >= w->link98_seq) continue; /* not a root */
+    uint32_t k = (uint32_t)r;
+    last[k] = first[k];
+    for (;;) {
+      if (last[k] != UINT32_MAX) { /* descend into the next child */
+        uint32_t ch = last[k];
+        last[k] = next[ch];
+        last[ch] = first[ch];
+        next[ch] = k; /* the way back up */
+        k = ch;
+        continue;
+      }
+      w->comps[w->order.v[j + k]].pos98 = (uint32_t)w->order98.n;
+      if (hy_list_push(&w->order98, w->order.v[j + k]))
+        return hy_fail(w, MS_ERR_NOMEM, "out of memory");
+      if (k == (uint32_t)r) break;
+      k = next[k];
+    }
+  }
+  w->link98_seq = w->next_seq;
+  return MS_OK;
+}
+
+/* Drops destroyed components from order98 before their slots are recycled. */
+static void prune98(ms_world *w) {
+  if (!w->order98_dead) return;
+  size_t n = 0;
+  for (size_t i = 0; i < w->order98.n; i++)
+    if (w->comps[w->order98.v[i]].alive) {
+      w->comps[w->order98.v[i]].pos98 = (uint32_t)n;
+      w->order98.v[n++] = w->order98.v[i];
+    }
+  w->order98.n = n;
+  w->order98_dead = false;
+}
+
+/* Takes the collective transition in P and applies the per-instant limit: 0 taken,
+ * negative on error. */
+static int take98(ms_world *w) {
+  if (take_collective(w) != MS_OK) return w->status;
+  if (over_instant_limit(w)) return instant_limit(w);
+  return 0;
+}
+
+/* Tries (slot, tr), whose guard held with the temporaries of `known`, as the 1998
+ * attempt_transition: a lone edge is taken as it is; any other starts a search.
+ * 1 taken, 0 not, negative on error. */
+static int attempt98(ms_world *w, search *S, uint32_t slot, int tr_index,
+                     const hy_entry *known) {
+  const hy_trans *tr = trans_of(w, slot, tr_index);
+  int found;
+  if (tr->nsync == 0 && tr->nevents == 0) {
+    if (++w->pstamp == 0) w->pstamp = 1;
+    if (hy_grow((void **)&w->P, &w->capP, 1, sizeof *w->P))
+      return hy_fail(w, MS_ERR_NOMEM, "out of memory");
+    w->P[0] = *known;
+    w->nP = 1;
+    found = 1;
+  } else {
+    found = find_collective(w, S, slot, tr_index, known);
+  }
+  if (found <= 0 || w->status != MS_OK)
+    return found < 0 ? found : w->status != MS_OK ? w->status : 0;
+  int r = take98(w);
+  return r < 0 ? r : 1;
+}
+
+/* One component's turn in the 1998 sweep (check_live_components in run-time/
+ * discrete.c): its mode's edges in the 1998 order; a guard found false is a potential
+ * transition; the first edge that can be taken is. What the visit found (its potential
+ * transitions, whose state it read) is kept, so that the sweep need not repeat it
+ * while that state stays. 1 taken, 0 not, <0 error. */
+static int visit98(ms_world *w, search *S, uint32_t slot) {
+  hy_comp *p = &w->comps[slot];
+  if (!p->alive || p->pending_setup) return 0;
+  if (ensure_marks(w) != MS_OK) return w->status; /* creations may have added slots */
+  if (p->type->nevents && w->refs_dirty && build_refs(w) != MS_OK) return w->status;
+  p->visit98 = ++w->visit98_count;
+  p->rec_off = (uint32_t)w->nrec98;
+  w->visiting98 = slot;
+  w->visit_foreign98 = false;
+  const hy_mode *md = &p->type->modes[p->mode];
+  int r = 0;
+  for (int k = 0; k < md->ntrans && !r; k++) {
+    const int tr = mode_edge(w, md, k);
+    hy_entry scratch;
+    int g = lone_guard(w, slot, tr, &scratch, &w->visit_foreign98);
+    if (g < 0) {
+      r = g;
+    } else if (g == 0) {
+      if (pot98(w, slot, tr) != MS_OK) r = w->status;
+    } else {
+      r = attempt98(w, S, slot, tr, &scratch);
+    }
+  }
+  w->visiting98 = 0;
+  p = &w->comps[slot];
+  p->rec_n = (uint32_t)w->nrec98 - p->rec_off;
+  if (r == 0 && w->visit_foreign98 && hy_list_push(&w->foreign98, slot))
+    return hy_fail(w, MS_ERR_NOMEM, "out of memory");
+  return r;
+}
+
+static bool heap98_less(const ms_world *w, uint32_t a, uint32_t b) {
+  return w->comps[a].pos98 < w->comps[b].pos98;
+}
+
+/* The sweep visits slot again (it was visited before in this sweep; those not yet
+ * reached will be anyway). The heap pops the newest position first. */
+static ms_status touch98(ms_world *w, uint32_t slot) {
+  hy_comp *p = &w->comps[slot];
+  if (!w->sweeping98 || !p->alive || !p->visit98 || p->inheap98 || (long)p->pos98 <= w->next98)
+    return MS_OK;
+  if (hy_grow((void **)&w->heap98, &w->capheap98, w->nheap98 + 1, sizeof *w->heap98))
+    return hy_fail(w, MS_ERR_NOMEM, "out of memory");
+  size_t i = w->nheap98++;
+  while (i > 0 && heap98_less(w, w->heap98[(i - 1) / 2], slot)) {
+    w->heap98[i] = w->heap98[(i - 1) / 2];
+    i = (i - 1) / 2;
+  }
+  w->heap98[i] = slot;
+  p->inheap98 = true;
+  return MS_OK;
+}
+
+static uint32_t heap98_pop(ms_world *w) {
+  uint32_t top = w->heap98[0], last = w->heap98[--w->nheap98];
+  size_t i = 0, n = w->nheap98;
+  for (;;) {
+    size_t c = 2 * i + 1;
+    if (c >= n) break;
+    if (c + 1 < n && heap98_less(w, w->heap98[c], w->heap98[c + 1])) c++;
+    if (!heap98_less(w, last, w->heap98[c])) break;
+    w->heap98[i] = w->heap98[c];
+    i = c;
+  }
+  if (n) w->heap98[i] = last;
+  w->comps[top].inheap98 = false;
+  return top;
+}
+
+/* y changed: the visits that read its state are repeated (strong_only: only those
+ * that read more than a false guard of it). */
+static ms_status touch_deps98(ms_world *w, uint32_t y, bool strong_only) {
+  hy_comp *p = &w->comps[y];
+  if (!w->sweeping98 || p->dep_stamp != w->sweep98_stamp) return MS_OK;
+  for (int k = strong_only ? 1 : 0; k < 2; k++) {
+    for (int32_t d = p->dep_head[k]; d >= 0; d = w->dep98[d].next) {
+      const hy_dep98 *e = &w->dep98[d];
+      if (w->comps[e->x].visit98 == e->visit && touch98(w, e->x) != MS_OK) return w->status;
+    }
+    p->dep_head[k] = -1; /* the visits repeated record theirs again */
+  }
+  return MS_OK;
+}
+
+/* Is set variable var of type t read by the structure test of some edge (a `one` item
+ * needs a member)? */
+static bool set_var_tested(const ms_type *t, int var) {
+  for (int k = 0; k < t->ntrans; k++)
+    for (int j = 0; j < t->trans[k].nsync; j++)
+      if (t->trans[k].sync[j].var == var && t->trans[k].sync[j].rule == MS_SYNC_ONE)
+        return true;
+  return false;
+}
+
+/* The buffered writes about to be applied: whose visits they make stale. */
+static ms_status note_writes98(ms_world *w) {
+  if (!w->sweeping98) return MS_OK;
+  for (size_t i = 0; i < w->nwq; i++) {
+    const hy_write *wr = &w->wq[i];
+    const hy_comp *p = hy_comp_of(w, wr->c);
+    if (!p) continue;
+    bool deps = true;
+    if (wr->op == HY_W_SET_ADD || wr->op == HY_W_SET_REMOVE) {
+      deps = set_var_tested(p->type, wr->var);
+      if (hy_comp_of(w, wr->other) && (touch98(w, wr->other.index) != MS_OK ||
+                                       touch_deps98(w, wr->other.index, false) != MS_OK))
+        return w->status;
+    }
+    if (touch98(w, wr->c.index) != MS_OK || touch_deps98(w, wr->c.index, !deps) != MS_OK)
+      return w->status;
+  }
+  return MS_OK;
+}
+
+/* The members of the collective transition in P change modes (or go). */
+static ms_status note_members98(ms_world *w) {
+  if (!w->sweeping98) return MS_OK;
+  for (size_t i = 0; i < w->nP; i++)
+    if (touch98(w, w->P[i].slot) != MS_OK || touch_deps98(w, w->P[i].slot, false) != MS_OK)
+      return w->status;
+  return MS_OK;
+}
+
+/* After a collective transition taken in the sweep: the new components join it (at
+ * the head: they are the newest), the visits that read other components' state are
+ * repeated; a change of links or ties (the reference index rebuilt) repeats all. */
+static ms_status after_take98(ms_world *w) {
+  const size_t n0 = w->order98.n;
+  if (settle98(w) != MS_OK) return w->status;
+  if (w->refs_dirty) {
+    if (build_refs(w) != MS_OK) return w->status;
+    for (size_t i = 0; i < w->nheap98; i++) w->comps[w->heap98[i]].inheap98 = false;
+    w->nheap98 = 0;
+    w->foreign98.n = 0;
+    w->next98 = (long)w->order98.n - 1;
+    return MS_OK;
+  }
+  for (size_t i = n0; i < w->order98.n; i++) { /* never visited: queued as they are */
+    hy_comp *p = &w->comps[w->order98.v[i]];
+    p->visit98 = UINT32_MAX;
+    if (touch98(w, w->order98.v[i]) != MS_OK) return w->status;
+    w->comps[w->order98.v[i]].visit98 = 0;
+  }
+  for (size_t i = 0; i < w->foreign98.n; i++)
+    if (touch98(w, w->foreign98.v[i]) != MS_OK) return w->status;
+  w->foreign98.n = 0;
+  return MS_OK;
+}
+
+/* The 1998 sweep: components newest first (the 1998 run-time put each new component
+ * at the head of its live list), starting again from the newest after every
+ * collective transition taken, until a sweep takes nothing; the potential
+ * transitions are those the last sweep found. Starting again is not repeating: a
+ * visit whose outcome depends only on state no transition has changed since would
+ * find what it found, so only the visits made stale are repeated (newest first, from
+ * a heap), then the sweep goes on where it was. The potential transitions are put
+ * together at the end from each component's last visit, newest first, as the last
+ * full sweep of 1998 would have found them. */
+static ms_status sweep98(ms_world *w, search *S) {
+  if (settle98(w) != MS_OK) return w->status;
+  if (++w->sweep98_stamp == 0) w->sweep98_stamp = 1;
+  w->nrec98 = w->ndep98 = 0;
+  w->foreign98.n = 0;
+  for (size_t i = 0; i < w->order98.n; i++) {
+    hy_comp *p = &w->comps[w->order98.v[i]];
+    p->visit98 = 0;
+    p->inheap98 = false;
+  }
+  w->nheap98 = 0;
+  w->next98 = (long)w->order98.n - 1;
+  w->sweeping98 = true;
+  for (;;) {
+    uint32_t slot;
+    if (w->nheap98)
+      slot = heap98_pop(w);
+    else if (w->next98 >= 0)
+      slot = w->order98.v[w->next98--];
+    else
+      break;
+    int took = visit98(w, S, slot);
+    if (took < 0) break;
+    if (took && after_take98(w) != MS_OK) break;
+  }
+  w->sweeping98 = false;
+  if (w->status != MS_OK) return w->status;
+  hy_pot_clear(w);
+  for (size_t i = w->order98.n; i-- > 0;) {
+    const hy_comp *p = &w->comps[w->order98.v[i]];
+    if (!p->alive || !p->visit98) continue;
+    for (uint32_t k = p->rec_off; k < p->rec_off + p->rec_n; k++)
+      if (hy_pot_insert(w, w->rec98[k].slot, w->rec98[k].tr) != MS_OK) return w->status;
+  }
+  w->pot_valid = true;
+  return MS_OK;
+}
+
+/* The 1998 discrete step (discrete_step in run-time/discrete.c): the potential
+ * transitions are tried first, from the last found to the first; the first whose
+ * guard holds and that can be taken is taken, and a sweep follows. When none can, the
+ * phase ends there (no sweep), and those whose guard held leave the set. The first
+ * phase is a sweep. */
+static ms_status phase98(ms_world *w, search *S) {
+  if (settle98(w) != MS_OK) return w->status;
+  if (!w->pot_valid) return sweep98(w, S);
+  const size_t n0 = w->npot;
+  size_t ntried = 0;
+  for (size_t i = n0; i-- > 0;) {
+    const hy_pot q = w->pot[i];
+    if (q.removed) continue;
+    const hy_comp *p = &w->comps[q.slot];
+    if (!p->alive || p->gen != q.gen || p->pending_setup) continue;
+    const hy_trans *tr = trans_of(w, q.slot, q.tr);
+    if (tr->from != p->mode && tr->from != MS_MODE_ANY) continue;
+    if (ensure_marks(w) != MS_OK) return w->status;
+    if (p->type->nevents && w->refs_dirty && build_refs(w) != MS_OK) return w->status;
+    hy_entry scratch;
+    int g = lone_guard(w, q.slot, q.tr, &scratch, NULL);
+    if (g < 0) return w->status;
+    if (g == 0) continue;
+    /* tried: marked by its index's top bit until the loop ends */
+    if (hy_grow((void **)&w->pot_tried, &w->cappot_tried, ntried + 1, sizeof *w->pot_tried))
+      return hy_fail(w, MS_ERR_NOMEM, "out of memory");
+    w->pot_tried[ntried++] = i;
+    int r = attempt98(w, S, q.slot, q.tr, &scratch);
+    if (r < 0) return w->status;
+    if (r > 0) return sweep98(w, S);
+  }
+  for (size_t k = 0; k < ntried; k++) hy_pot_remove(w, w->pot_tried[k]);
+  return MS_OK;
+}
+
 /* Sweep restart (the 1998 run-time) starts again from the first component after every
  * transition; with N components each taking one edge at an instant that is N^2 / 2
  * visits. A component is `quiet` when every edge of its mode is lone (no labels, no
@@ -851,9 +1303,17 @@ ms_status hy_discrete_phase(ms_world *w) {
   w->instant_live = w->nlive; /* the most live at once: those exiting still count */
   if (++w->quiet_epoch == 0) w->quiet_epoch = 1;
   w->quiet_prefix = 0;
-  const bool track = w->def.sweep == MS_SWEEP_RESTART &&
-                     !(w->has_hooks && (w->hooks.before_transition || w->hooks.after_transition));
+  const bool track =
+      w->def.sweep == MS_SWEEP_RESTART &&
+      !(w->has_hooks && (w->hooks.before_transition || w->hooks.after_transition));
   hy_bump_stamp(w);
+  if (w->def.sweep == MS_SWEEP_RESTART) {
+    w->in_sweep98 = true;
+    phase98(w, &S);
+    w->in_sweep98 = false;
+    prune98(w);
+    goto out;
+  }
   for (;;) {
     bool any = false, restart = false;
     /* the first quiet_prefix components are quiet: a sweep from the first would pass
@@ -893,7 +1353,7 @@ ms_status hy_discrete_phase(ms_world *w) {
           }
         } else {
           lone_only = false;
-          found = find_collective(w, &S, slot, md->trans[k]);
+          found = find_collective(w, &S, slot, md->trans[k], NULL);
         }
         if (found < 0 || w->status != MS_OK) goto out;
         if (!found) continue;

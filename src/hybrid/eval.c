@@ -530,9 +530,8 @@ ms_status hy_apply_writes(ms_world *w) {
         break;
       }
       case HY_W_SET_REMOVE:
-        hy_sets_fresh(w);
         hy_set_erase(&w->s[p->off[HY_CAT_S] + (size_t)v->slot], wr->other);
-        if (p->type->has_ext_sync) w->refs_dirty = true;
+        if (p->type->has_ext_sync) hy_refs_set_removed(w, wr->c.index, wr->var, wr->other);
         break;
       case HY_W_SET_CLEAR:
         w->s[p->off[HY_CAT_S] + (size_t)v->slot].n = 0;

@@ -181,6 +181,18 @@ typedef struct hy_comp {
   uint64_t seq;      /* creation number in the world: the order of `order` */
   uint32_t quiet;    /* == w->quiet_epoch: no edge of its mode can fire until a write to
                         it (discrete.c, sweep restart) */
+  uint32_t creator98; /* slot of the component whose creation created it, or 0 (the
+                         1998 order's sweep position, discrete.c) */
+  /* The 1998 sweep's memory of this component's last visit (discrete.c, sweep98). */
+  uint32_t pos98;           /* its index in order98 */
+  uint32_t visit98;         /* stamp of its last visit in this sweep (0: none) */
+  uint32_t rec_off, rec_n;  /* the potential transitions that visit found (rec98) */
+  int32_t dep_head[2];      /* visits that depend on it (dep98), weak and strong, when
+                               dep_stamp holds */
+  uint32_t dep_stamp;
+  bool inheap98;
+  uint32_t pot_at;  /* w->pot_stamp for which pot_head holds */
+  int32_t pot_head; /* its last element in w->pot (potential.c) */
 } hy_comp;
 
 /* One component whose mode has a flow: the hot loop of the continuous step. */
@@ -262,6 +274,21 @@ typedef struct hy_ref {
   int32_t next;
 } hy_ref;
 
+/* A visit of x (stamp visit) of the 1998 sweep found its outcome from the state of the
+ * component whose list holds this (weak: a false guard of it; strong: more). */
+typedef struct hy_dep98 {
+  uint32_t x, visit;
+  int32_t next;
+} hy_dep98;
+
+/* One element of SHIFT 1998's set of potential transitions (potential.c). */
+typedef struct hy_pot {
+  uint32_t slot, gen;
+  int tr;
+  int32_t next; /* the component's previous element, or -1 */
+  bool removed;
+} hy_pot;
+
 typedef struct hy_csv {
   FILE *out;
   const ms_type *type;
@@ -316,6 +343,7 @@ struct ms_world {
   uint32_t global_slot;
   size_t nlive;
   long ntransitions;
+  long ncollective; /* collective transitions taken (the trace's "c") */
   bool structure_dirty; /* creations or destructions: rebuild active list, compact */
   bool need_compact;
 
@@ -379,6 +407,36 @@ struct ms_world {
   hy_list instant_touched; /* slots with instant_n > 0, reset when the phase ends */
   uint32_t instant_over;   /* slot past max_transitions_per_instant, or 0 */
 
+  /* The 1998 order (MS_SWEEP_RESTART, discrete.c): the potential transitions, in
+   * insertion order (iterated from the last), each chained from its component (potential.c). */
+  hy_pot *pot;
+  size_t npot, cappot;
+  uint32_t pot_stamp; /* hy_comp.pot_head holds when its pot_at equals it */
+  bool pot_valid;   /* pot holds the last sweep's potential transitions */
+  bool in_sweep98;  /* guards found false in searches join pot */
+  hy_list order98;  /* live slots in the 1998 run-time's list order, oldest first */
+  uint64_t link98_seq; /* components with seq below it are in order98 */
+  bool order98_dead;   /* order98 may hold destroyed components */
+  uint32_t *link98_scratch; /* settle98's child lists, by position */
+  size_t link98_cap;
+  /* sweep98's work list: visits to repeat, newest position first (a binary heap), the
+   * visits that read other components' state (repeated after every transition), the
+   * potential transitions each visit found and who depends on whom */
+  uint32_t *heap98;
+  size_t nheap98, capheap98;
+  hy_list foreign98;
+  hy_pot *rec98;
+  size_t nrec98, caprec98;
+  struct hy_dep98 *dep98;
+  size_t ndep98, capdep98;
+  uint32_t sweep98_stamp, visit98_count;
+  long next98;          /* the sweep's next position to visit (-1: done) */
+  uint32_t visiting98;  /* slot being visited, or 0 */
+  bool visit_foreign98; /* the visit read more than plain own values */
+  bool sweeping98;
+  size_t *pot_tried; /* scratch of phase98: elements whose guard held */
+  size_t cappot_tried;
+
   /* buffered writes */
   hy_write *wq;
   size_t nwq, capwq;
@@ -434,6 +492,8 @@ static inline void hy_sets_fresh(ms_world *w) {
  * in slot (no one references it yet), member added to set `var` of owner. */
 void hy_refs_created(ms_world *w, uint32_t slot);
 void hy_refs_set_added(ms_world *w, uint32_t owner, int var, ms_cid member);
+/* member left set `var` of owner: its references through that set go. */
+void hy_refs_set_removed(ms_world *w, uint32_t owner, int var, ms_cid member);
 ms_status hy_xbuffers_ensure(ms_world *w);
 void hy_world_free_contents(ms_world *w);
 ms_status hy_list_push(hy_list *l, uint32_t v);
@@ -462,6 +522,13 @@ void hy_rebuild_indicators(ms_world *w);
 /* discrete.c */
 ms_status hy_discrete_phase(ms_world *w);
 ms_status hy_run_setup(ms_world *w, uint32_t slot);
+
+/* potential.c: SHIFT 1998's set of potential transitions */
+void hy_pot_clear(ms_world *w);
+/* Adds (slot, tr) at the head of the set unless it is there. */
+ms_status hy_pot_insert(ms_world *w, uint32_t slot, int tr);
+/* Takes element i out of the set (a later insertion puts it back at the head). */
+void hy_pot_remove(ms_world *w, size_t i);
 
 /* trace.c */
 void hy_trace_transition(ms_world *w, const hy_entry *e, int from, int to);

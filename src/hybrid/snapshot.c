@@ -91,6 +91,20 @@ static ms_world *clone_state(const ms_world *src, size_t *bytes_out, bool *copy_
   w->inds = NULL;
   w->ninds = w->capinds = 0;
   w->ties = NULL;
+  w->pot = NULL;
+  w->cappot = 0;
+  w->pot_tried = NULL;
+  w->cappot_tried = 0;
+  w->order98 = (hy_list){0};
+  w->link98_scratch = NULL;
+  w->link98_cap = 0;
+  w->heap98 = NULL;
+  w->nheap98 = w->capheap98 = 0;
+  w->foreign98 = (hy_list){0};
+  w->rec98 = NULL;
+  w->nrec98 = w->caprec98 = 0;
+  w->dep98 = NULL;
+  w->ndep98 = w->capdep98 = 0;
   w->refs = NULL;
   w->nrefs = w->caprefs = w->nrefs_built = 0;
   w->ref_head = NULL;
@@ -161,6 +175,12 @@ static ms_world *clone_state(const ms_world *src, size_t *bytes_out, bool *copy_
   w->cn = dup_mem(src->cn, sizeof *w->cn * src->cn_used, &bytes, &fail);
   w->capties = src->nties;
   w->ties = dup_mem(src->ties, sizeof *w->ties * src->nties, &bytes, &fail);
+  /* The 1998 order's potential transitions are state (they decide the next phase's
+   * first transition), chained from the components copied above. */
+  w->cappot = src->npot;
+  w->pot = dup_mem(src->pot, sizeof *w->pot * src->npot, &bytes, &fail);
+  w->order98.n = w->order98.cap = src->order98.n;
+  w->order98.v = dup_mem(src->order98.v, sizeof *w->order98.v * src->order98.n, &bytes, &fail);
   w->zeno_cap = (size_t)src->ncomps * (size_t)src->def.zeno_count;
   w->zeno_times = dup_mem(src->zeno_times, sizeof(double) * w->zeno_cap, &bytes, &fail);
   if (!fail && !clone_blocks(w, src, &bytes, copy_failed)) fail = true;

@@ -57,7 +57,7 @@ void hy_trace_transition(ms_world *w, const hy_entry *e, int from, int to) {
     if (n) fputc(',', out);
     json_string(out, buf);
   }
-  fputs("]}\n", out);
+  fprintf(out, "],\"c\":%ld}\n", w->ncollective);
   if (ferror(out)) hy_fail(w, MS_ERR_IO, "cannot write the transition trace at t=%.17g", w->t);
 }
 

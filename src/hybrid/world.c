@@ -558,6 +558,14 @@ void hy_world_free_contents(ms_world *w) {
   free(w->stage_dirty.v);
   free(w->inds);
   free(w->ties);
+  free(w->pot);
+  free(w->pot_tried);
+  free(w->order98.v);
+  free(w->link98_scratch);
+  free(w->heap98);
+  free(w->foreign98.v);
+  free(w->rec98);
+  free(w->dep98);
   free(w->refs);
   free(w->ref_head);
   free(w->P);

@@ -78,7 +78,7 @@ static int n_create(ms_eval *ev, const vm_code *c, int k, ms_cid *out) {
 }
 
 static int n_runinit(ms_eval *ev, const vm_code *c, int k, ms_cid self) {
-  return vm_exec(c->p[k], ev, self, NULL, NULL, NULL) < 0 ? -1 : 0;
+  return vm_run_init(c->p[k], ev, self) < 0 ? -1 : 0;
 }
 
 static const sh_napi napi = {

@@ -580,7 +580,7 @@ int vm_run(const vm_code *c, ms_eval *ev, ms_cid self, const double *x, double *
         break;
       }
       case OP_RUNINIT:
-        if (vm_exec(c->p[I->k], ev, r[I->a].c, NULL, NULL, NULL) < 0) {
+        if (vm_run_init(c->p[I->k], ev, r[I->a].c) < 0) {
           rc = -1;
           goto done;
         }

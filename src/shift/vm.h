@@ -226,6 +226,16 @@ static inline int vm_exec(const vm_code *c, ms_eval *ev, ms_cid self, const doub
   return vm_run(c, ev, self, x, dxdt, out, 0);
 }
 
+/* Runs the initial values code c of the component self just created; the components
+ * it creates count as created by self (ms_create_scope_begin: the 1998 order sweeps
+ * them before self). */
+static inline int vm_run_init(const vm_code *c, ms_eval *ev, ms_cid self) {
+  const uint64_t mark = ms_create_scope_begin(ev);
+  int r = vm_exec(c, ev, self, NULL, NULL, NULL);
+  ms_create_scope_end(ev, self, mark);
+  return r;
+}
+
 /* Reports the run-time error of instruction pc of c (nil link dereferenced, division by
  * zero) through ms_fail; returns -1. Shared by the interpreter and native code. */
 int vm_fail_at(const vm_code *c, ms_eval *ev, int pc);

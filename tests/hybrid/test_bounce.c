@@ -182,7 +182,7 @@ static void trace_writes_json_and_csv(void **state) {
   fclose(tf);
   fclose(cf);
   assert_non_null(strstr(tbuf, "{\"t\":0.4515236"));
-  assert_non_null(strstr(tbuf, "\"type\":\"Ball\",\"id\":0,\"from\":\"fall\",\"to\":\"fall\",\"events\":[]}"));
+  assert_non_null(strstr(tbuf, "\"type\":\"Ball\",\"id\":0,\"from\":\"fall\",\"to\":\"fall\",\"events\":[],\"c\":"));
   assert_true(strncmp(cbuf, "t[s],type,id,x[m],v[m/s]\n", 25) == 0);
   assert_non_null(strstr(cbuf, "\n0.10000000000000001,Ball,0,"));
   free(tbuf);

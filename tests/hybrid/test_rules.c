@@ -5,9 +5,11 @@
  *    modes, whose item points at it; the referenced edge then needs EVERY such
  *    component to take, at the same instant, an edge from its current mode pointing
  *    at it (so a referencing component in another mode blocks it);
- *  - MS_SWEEP_RESTART tries the components again from the first after every
- *    collective transition; with `one` choosing in set order, mutex grants alternate
- *    between requests 0 and 1 and request 2 starves (SHIFT-NOTES.md, mutex). */
+ *  - MS_SWEEP_RESTART (the 1998 order: newest component first, again from the newest
+ *    after every collective transition, the guards found false tried first at the
+ *    next phase); with `one` choosing in set order, mutex grants alternate between
+ *    requests 0 and 1 and request 2 starves (the 1998 trace of mutex.hs,
+ *    tests/shift/compat/traces/mutex.txt). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -168,13 +170,13 @@ static void run_mutex(ms_sweep sweep) {
   d.semantics = MS_SEM_SHIFT;
   d.sweep = sweep;
   ms_world *w = ms_world_create(m, &d, NULL);
-  ms_cid res;
+  /* As in SHIFT's mutex.hs, whose Resource creates its requests in its initial
+   * values: the requests come first, the Resource after them (newest). */
+  ms_cid res, q[3];
+  for (int i = 0; i < 3; i++)
+    assert_int_equal(ms_world_create_component(w, X.req, &q[i]), MS_OK);
   assert_int_equal(ms_world_create_component(w, X.res, &res), MS_OK);
-  for (int i = 0; i < 3; i++) {
-    ms_cid q;
-    assert_int_equal(ms_world_create_component(w, X.req, &q), MS_OK);
-    ms_world_set_add(w, res, X.r_demand, q);
-  }
+  for (int i = 0; i < 3; i++) ms_world_set_add(w, res, X.r_demand, q[i]);
   assert_int_equal(ms_world_run_until(w, 100.0), MS_OK);
   ms_world_free(w);
   ms_model_free(m);

@@ -1,0 +1,58 @@
+/* -*- Mode: C -*- */
+
+/* precedence.hs -- */
+
+/*
+ * Copyright (c)1996, 1997, 1998 The Regents of the University of
+ * California (Regents). All Rights Reserved. 
+ *
+ * Permission to use, copy, modify, and distribute this software and its
+ * documentation for educational, research, and not-for-profit purposes,
+ * without fee and without a signed licensing agreement, is hereby
+ * granted, provided that the above copyright notice, this paragraph and
+ * the following two paragraphs appear in all copies, modifications, and
+ * distributions. 
+ *
+ * Contact The Office of Technology Licensing, UC Berkeley, 2150 Shattuck
+ * Avenue, Suite 510, Berkeley, CA 94720-1620, (510) 643-7201, for
+ * commercial licensing opportunities. 
+ *
+ * IN NO EVENT SHALL REGENTS BE LIABLE TO ANY PARTY FOR DIRECT, INDIRECT,
+ * SPECIAL, INCIDENTAL, OR CONSEQUENTIAL DAMAGES, INCLUDING LOST PROFITS,
+ * ARISING OUT OF THE USE OF THIS SOFTWARE AND ITS DOCUMENTATION, EVEN IF
+ * REGENTS HAS BEEN ADVISED OF THE POSSIBILITY OF SUCH DAMAGE. 
+ *
+ * REGENTS SPECIFICALLY DISCLAIMS ANY WARRANTIES, INCLUDING, BUT NOT
+ * LIMITED TO, THE IMPLIED WARRANTIES OF MERCHANTABILITY AND FITNESS FOR
+ * A PARTICULAR PURPOSE. THE SOFTWARE AND ACCOMPANYING DOCUMENTATION, IF
+ * ANY, PROVIDED HEREUNDER IS PROVIDED "AS IS". REGENTS HAS NO OBLIGATION
+ * TO PROVIDE MAINTENANCE, SUPPORT, UPDATES, ENHANCEMENTS, OR
+ * MODIFICATIONS. 
+ */
+/* This example illustrates the precedence rules that apply at
+   creation time.
+   In A a will be 5
+   In B a will be 2
+   In C a will be 3.1
+   Use the command line debugger to see values
+*/
+
+global A myA := create(A, a := 2);
+type A {
+	input number a := 3.1;
+	setup do { a := 5; }
+	// assignemnt in setup will overwrite all other values
+}
+
+global B myB := create(B, a := 2);
+	// The passed in value will overwrite the defintion default
+type B {
+	input number a := 3.1;
+}
+
+global C myC := create(C);
+type C {
+	input number a := 3.1;
+	// The default value of a is used
+}
+
