@@ -1182,8 +1182,10 @@ static ms_status note_members98(ms_world *w) {
 static ms_status after_take98(ms_world *w) {
   const size_t n0 = w->order98.n;
   if (settle98(w) != MS_OK) return w->status;
-  if (w->refs_dirty) {
-    if (build_refs(w) != MS_OK) return w->status;
+  /* Transition hooks may change the world unseen: then every visit is repeated. */
+  const bool hooks = w->has_hooks && (w->hooks.before_transition || w->hooks.after_transition);
+  if (w->refs_dirty || hooks) {
+    if (w->refs_dirty && build_refs(w) != MS_OK) return w->status;
     for (size_t i = 0; i < w->nheap98; i++) w->comps[w->heap98[i]].inheap98 = false;
     w->nheap98 = 0;
     w->foreign98.n = 0;
@@ -1284,28 +1286,14 @@ static ms_status phase98(ms_world *w, search *S) {
   return MS_OK;
 }
 
-/* Sweep restart (the 1998 run-time) starts again from the first component after every
- * transition; with N components each taking one edge at an instant that is N^2 / 2
- * visits. A component is `quiet` when every edge of its mode is lone (no labels, no
- * items), every guard was false, and the guards read nothing but the component's own
- * plain numbers (no other component, link, set, connection, algebraic value, data
- * block or random()): until something writes to it, evaluating them again gives false
- * again and draws nothing, so the sweep passes it by. Only the number of guard calls
- * changes: guards are functions of the state (a guard with side effects of its own,
- * e.g. through its user pointer, sees fewer calls). Writes (hy_apply_writes), creation
- * and the world setters clear the mark; a new phase starts a new epoch. Off with
- * transition hooks (they may change the world between transitions) and in
- * MS_SWEEP_CONTINUE, which is linear anyway. */
+/* The discrete phase: in the 1998 order (MS_SWEEP_RESTART, phase98), or sweeping in
+ * creation order and going on with the next component after each collective transition
+ * (MS_SWEEP_CONTINUE, linear anyway), sweeps repeating until one takes nothing. */
 ms_status hy_discrete_phase(ms_world *w) {
   if (w->status != MS_OK) return w->status;
   search S = {w, w->sstack, 0, w->sstack_cap};
   w->instant_count = 0;
   w->instant_live = w->nlive; /* the most live at once: those exiting still count */
-  if (++w->quiet_epoch == 0) w->quiet_epoch = 1;
-  w->quiet_prefix = 0;
-  const bool track =
-      w->def.sweep == MS_SWEEP_RESTART &&
-      !(w->has_hooks && (w->hooks.before_transition || w->hooks.after_transition));
   hy_bump_stamp(w);
   if (w->def.sweep == MS_SWEEP_RESTART) {
     w->in_sweep98 = true;
@@ -1315,32 +1303,22 @@ ms_status hy_discrete_phase(ms_world *w) {
     goto out;
   }
   for (;;) {
-    bool any = false, restart = false;
-    /* the first quiet_prefix components are quiet: a sweep from the first would pass
-     * them by one after the other */
-    for (size_t i = track ? w->quiet_prefix : 0; i < w->order.n && !restart; i++) {
+    bool any = false;
+    for (size_t i = 0; i < w->order.n; i++) {
       uint32_t slot = w->order.v[i];
       const hy_comp *p = &w->comps[slot];
-      if (!p->alive || (track && p->quiet == w->quiet_epoch)) { /* dead ones stay dead */
-        if (track && i == w->quiet_prefix) w->quiet_prefix++;
-        continue;
-      }
-      if (p->pending_setup) continue;
+      if (!p->alive || p->pending_setup) continue;
       const hy_mode *md = &p->type->modes[p->mode];
       if (ensure_marks(w) != MS_OK) goto out; /* creations may have added slots */
       if (p->type->nevents && w->refs_dirty && build_refs(w) != MS_OK) goto out;
       const uint32_t skip = p->type->nevents ? skip_mask(w, slot) : 0u;
-      bool lone_only = true, foreign = false, took = false;
       for (int k = 0; k < md->ntrans; k++) {
-        if (skip & (1u << k)) {
-          lone_only = false;
-          continue;
-        }
+        if (skip & (1u << k)) continue;
         const hy_trans *tr = &p->type->trans[md->trans[k]];
         int found;
         if (tr->nsync == 0 && tr->nevents == 0) {
           hy_entry scratch;
-          found = lone_guard(w, slot, md->trans[k], &scratch, track ? &foreign : NULL);
+          found = lone_guard(w, slot, md->trans[k], &scratch, NULL);
           if (found > 0) {
             if (++w->pstamp == 0) w->pstamp = 1;
             w->nP = 0;
@@ -1352,23 +1330,17 @@ ms_status hy_discrete_phase(ms_world *w) {
             w->nP = 1;
           }
         } else {
-          lone_only = false;
           found = find_collective(w, &S, slot, md->trans[k], NULL);
         }
         if (found < 0 || w->status != MS_OK) goto out;
         if (!found) continue;
         if (take_collective(w) != MS_OK) goto out;
-        any = took = true;
+        any = true;
         if (over_instant_limit(w)) {
           instant_limit(w);
           goto out;
         }
-        if (w->def.sweep == MS_SWEEP_RESTART) restart = true;
         break; /* this component's mode changed: go on with the next one */
-      }
-      if (track && !took && lone_only && !foreign && w->status == MS_OK) {
-        w->comps[slot].quiet = w->quiet_epoch;
-        if (i == w->quiet_prefix) w->quiet_prefix++;
       }
     }
     if (!any) break;
