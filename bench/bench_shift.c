@@ -12,6 +12,9 @@
  * component_steps_per_s is the program lowered with native code (ms_shift_lower_options
  * .native: translated to C and built by the system compiler, native_build_s its wall
  * time); the run checks that both give the same state bits (same_bits=1).
+ * restart_component_steps_per_s is the native program in the 1998 order
+ * (MS_SWEEP_RESTART, what `mobshift shift` runs by default); the others sweep
+ * MS_SWEEP_CONTINUE. N = 1000, 10 000 and 100 000 (a tenth of the steps).
  * Rates are per CPU second of this process. */
 #include <math.h>
 #include <stdint.h>
@@ -192,7 +195,7 @@ typedef struct shift_run {
 } shift_run;
 
 /* The SHIFT program for n vehicles, lowered (to bytecode, or native code) and run. */
-static shift_run run_shift(long n, long steps, int native) {
+static shift_run run_shift(long n, long steps, int native, ms_sweep sweep) {
   shift_run R = {0};
   char def[32];
   snprintf(def, sizeof def, "N=%ld", n);
@@ -215,6 +218,7 @@ static shift_run run_shift(long n, long steps, int native) {
   }
   R.codes = ms_shift_model_code_count(sm, &R.native, &R.build_s);
   ms_world_def d = world_def();
+  d.sweep = sweep;
   ms_world *w = ms_world_create(ms_shift_model_kernel(sm), &d, &err);
   if (!w) {
     fprintf(stderr, "bench_shift: %s\n", err.message);
@@ -253,42 +257,50 @@ static double run_capi(long n, long steps, const capi *k, long *tr_c, size_t *al
   return cpu_c;
 }
 
-/* Each rate is the best of `reps` runs, native, bytecode and C API runs alternating: the machine
- * is shared, and the fastest run is the one least disturbed. MS_BENCH_SHIFT_ONLY=native
+/* Each rate is the best of `reps` runs, native, bytecode and C API runs alternating: the
+ * machine is shared, and the fastest run is the one least disturbed. MS_BENCH_SHIFT_ONLY=native
  * (or bytecode, capi) runs that one alone, for profiling. */
 static void run(long n, long steps, int reps, const capi *k) {
   const char *only = getenv("MS_BENCH_SHIFT_ONLY");
   if (only && *only) {
     long tr;
     size_t alive;
-    double s = !strcmp(only, "capi") ? run_capi(n, steps, k, &tr, &alive)
-                                      : run_shift(n, steps, !strcmp(only, "native")).cpu_s;
-    printf("shift n=%ld %s_component_steps_per_s=%.3g\n", n, only, (double)n * (double)steps / s);
+    double s = !strcmp(only, "capi")
+                   ? run_capi(n, steps, k, &tr, &alive)
+                   : run_shift(n, steps, !strcmp(only, "native"), MS_SWEEP_CONTINUE).cpu_s;
+    printf("shift n=%ld %s_component_steps_per_s=%.3g\n", n, only,
+           (double)n * (double)steps / s);
     return;
   }
-  shift_run nat = {0}, byt = {0};
+  shift_run nat = {0}, byt = {0}, r98 = {0};
   double cpu_c = 0;
   long tr_c = 0;
   size_t alive_c = 0;
   for (int r = 0; r < reps; r++) {
-    shift_run x = run_shift(n, steps, 1), y = run_shift(n, steps, 0);
+    shift_run x = run_shift(n, steps, 1, MS_SWEEP_CONTINUE),
+              y = run_shift(n, steps, 0, MS_SWEEP_CONTINUE);
+    shift_run z = run_shift(n, steps, 1, MS_SWEEP_RESTART); /* the 1998 order */
     if (x.hash != y.hash || x.transitions != y.transitions) {
       fprintf(stderr, "bench_shift: native and bytecode runs differ\n");
       exit(1);
     }
     if (r == 0 || x.cpu_s < nat.cpu_s) nat = x;
     if (r == 0 || y.cpu_s < byt.cpu_s) byt = y;
+    if (r == 0 || z.cpu_s < r98.cpu_s) r98 = z;
     double c = run_capi(n, steps, k, &tr_c, &alive_c);
     if (r == 0 || c < cpu_c) cpu_c = c;
   }
   double rs = (double)n * (double)steps / nat.cpu_s, rb = (double)n * (double)steps / byt.cpu_s,
          rc = (double)n * (double)steps / cpu_c;
-  printf("shift n=%ld component_steps_per_s=%.3g capi_component_steps_per_s=%.3g ratio=%.2f "
-         "bytecode_component_steps_per_s=%.3g bytecode_ratio=%.2f native_codes=%d/%d "
-         "native_build_s=%.2f allocs_in_steps=%ld transitions=%ld capi_transitions=%ld "
-         "alive=%zu capi_alive=%zu same_bits=%d\n",
-         n, rs, rc, rc / rs, rb, rc / rb, nat.native, nat.codes, nat.build_s, byt.allocs,
-         nat.transitions, tr_c, nat.alive, alive_c, nat.hash == byt.hash);
+  printf(
+      "shift n=%ld component_steps_per_s=%.3g capi_component_steps_per_s=%.3g ratio=%.2f "
+      "bytecode_component_steps_per_s=%.3g bytecode_ratio=%.2f native_codes=%d/%d "
+      "native_build_s=%.2f allocs_in_steps=%ld transitions=%ld capi_transitions=%ld "
+      "alive=%zu capi_alive=%zu same_bits=%d restart_component_steps_per_s=%.3g "
+      "restart_transitions=%ld\n",
+      n, rs, rc, rc / rs, rb, rc / rb, nat.native, nat.codes, nat.build_s, byt.allocs,
+      nat.transitions, tr_c, nat.alive, alive_c, nat.hash == byt.hash,
+      (double)n * (double)steps / r98.cpu_s, r98.transitions);
   fflush(stdout);
 }
 
@@ -297,9 +309,11 @@ int main(int argc, char **argv) {
   capi_build(&k);
   long only = argc > 1 ? atol(argv[1]) : 0;
   long steps = argc > 2 ? atol(argv[2]) : 10000;
-  const long ns[2] = {1000, 10000};
+  /* N = 100 000 runs a tenth of the steps (10^8 component-steps each, as N = 10 000) */
+  const long ns[3] = {1000, 10000, 100000};
   if (only > 0) run(only, steps, 1, &k); /* any N: bench_shift N [STEPS] */
-  for (int i = 0; i < 2 && only <= 0; i++) run(ns[i], steps, ns[i] > 1000 ? 2 : 3, &k);
+  for (int i = 0; i < 3 && only <= 0; i++)
+    run(ns[i], ns[i] > 10000 ? steps / 10 : steps, ns[i] > 1000 ? 2 : 3, &k);
   ms_model_free(k.m);
   return 0;
 }
