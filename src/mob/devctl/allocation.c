@@ -331,8 +331,7 @@ static void plan_azimuth(const ms_alloc *a, const ms_alloc_state *s, const ms_al
   p->use = azimuth_cone(t, a->sector_w[i], a0, t->rate_azimuth * l->dt, a->h_max, &lo, &hi);
   /* L / U clearly below 1 - x^2/2 <= cos x, x the cone's wider side: acos(L / U)
    * (decreasing, accurate to an ulp) exceeds x and narrows nothing; not computed. */
-  double xw = fmax(-lo, hi);
-  if (p->use && L > 0 && !(L / U < (1 - 0.5 * xw * xw) * (1 - 1e-12))) {
+  if (p->use && L > 0 && !(L / U < (1 - 0.5 * fmax(-lo, hi) * fmax(-lo, hi)) * (1 - 1e-12))) {
     /* Keep L <= U cos h, so that L along the centre is inside the magnitude facet. */
     double hl = acos(fmin(L / U, 1.0));
     double nlo = fmax(lo, -hl), nhi = fmin(hi, hl);
@@ -342,9 +341,14 @@ static void plan_azimuth(const ms_alloc *a, const ms_alloc_state *s, const ms_al
   if (!p->use) L = 0, U = 0, lo = hi = 0;
   p->th1 = a0 + lo, p->th2 = a0 + hi;
   p->h = 0.5 * (hi - lo);
-  p->ch = cos(p->h), p->sh = sin(p->h);
+  /* The state's memo holds cos and sin of the last half-width and of the last angle
+   * (the cone's centre whenever the cone is not clipped): the same values, computed
+   * once. Zero is never taken from it (sin(-0) is -0). */
+  if (p->h != 0 && p->h == s->h_memo[i]) p->ch = s->h_cs[i][0], p->sh = s->h_cs[i][1];
+  else p->ch = cos(p->h), p->sh = sin(p->h);
   double c = a0 + 0.5 * (lo + hi);
-  p->nc[0] = cos(c), p->nc[1] = sin(c);
+  if (c != 0 && c == s->az_memo[i]) p->nc[0] = s->az_cs[i][0], p->nc[1] = s->az_cs[i][1];
+  else p->nc[0] = cos(c), p->nc[1] = sin(c);
   p->lo = L, p->hi = U;
   secant(a->k_power[i], L, U, &p->pa, &p->pb);
 }
@@ -485,8 +489,28 @@ static void add_global(ms_alloc_bqp *q, const double *row, double b, int id) {
   q->blk[m] = -1, q->gix[m] = (int8_t)g;
   for (int j = 0; j < n; j++) {
     q->gA[g][j] = row[j] * r;
-    q->gnzi[g][nz] = (unsigned char)j; /* kept only when non-zero (branch-free) */
-    nz += row[j] != 0;
+    if (row[j] != 0) q->gnzi[g][nz++] = (unsigned char)j;
+  }
+  q->gnz[g] = nz;
+  q->b[m] = b * r;
+  q->id[m] = (int16_t)id;
+}
+
+/* The same for a row with non-zeros only at idx (ascending), of values val (each may
+ * still be zero): the same row, norm and lists (the zeros left out add nothing to the
+ * norm's sum, which runs over ascending variables as row_scale's). */
+static void add_global_sparse(ms_alloc_bqp *q, const int *idx, const double *val, int nnz,
+                              double b, int id) {
+  double nn = 0;
+  for (int e = 0; e < nnz; e++) nn += val[e] * val[e];
+  double r = nn > 0 ? 1.0 / sqrt(nn) : 0;
+  if (r == 0) return;
+  int m = q->m++, g = q->ng++, nz = 0;
+  q->blk[m] = -1, q->gix[m] = (int8_t)g;
+  memset(q->gA[g], 0, sizeof(double) * (size_t)q->n);
+  for (int e = 0; e < nnz; e++) {
+    q->gA[g][idx[e]] = val[e] * r;
+    if (val[e] != 0) q->gnzi[g][nz++] = (unsigned char)idx[e];
   }
   q->gnz[g] = nz;
   q->b[m] = b * r;
@@ -507,7 +531,7 @@ static int qp_build_blocks(const ms_alloc *a, const plan *pl, const double tau[3
                            ms_alloc_bqp *qp) {
   const ms_alloc_def *d = &a->def;
   int nu = pl->n_vars, n = nu + (phase == 2 ? 3 : 0);
-  double Bs[3][V], ts[3], row[V];
+  double Bs[3][V], ts[3];
   int tb[NT], any[3] = {0, 0, 0};
   for (int r = 0; r < 3; r++) memset(Bs[r], 0, sizeof(double) * (size_t)n);
   scaled_tau(a, tau, ts);
@@ -566,8 +590,10 @@ static int qp_build_blocks(const ms_alloc *a, const plan *pl, const double tau[3
   /* Bus rows: sum pa + pb l(T) <= P, as -sum pb l(T) >= sum pa - P (in W/S). */
   for (int b = 0; b < d->n_buses; b++) {
     if (!pl->bus_limited[b]) continue;
-    memset(row, 0, sizeof(double) * (size_t)n);
-    double rhs = 0;
+    /* Its non-zeros, ascending: the thrusters' own variables, then the magnitude
+     * variables (numbered after every thruster's). */
+    int idx[V], nnz = 0, naux = 0, aux_i[NT];
+    double val[V], rhs = 0;
     for (int i = 0; i < d->n; i++) {
       const th_plan *p = &pl->t[i];
       if (d->thrusters[i].bus != b || !p->use || a->k_power[i] == 0) continue;
@@ -575,16 +601,18 @@ static int qp_build_blocks(const ms_alloc *a, const plan *pl, const double tau[3
       rhs += p->pa;
       if (d->thrusters[i].kind == MS_ALLOC_AZIMUTH) {
         double f = p->pb / p->ch;
-        row[v] -= f * p->nc[0], row[v + 1] -= f * p->nc[1];
+        idx[nnz] = v, val[nnz++] = 0.0 - f * p->nc[0];
+        idx[nnz] = v + 1, val[nnz++] = 0.0 - f * p->nc[1];
       } else if (p->aux >= 0) {
-        row[p->aux] -= p->pb;
+        aux_i[naux++] = i;
       } else {
-        row[v] -= p->sign * p->pb;
+        idx[nnz] = v, val[nnz++] = 0.0 - p->sign * p->pb;
       }
     }
+    for (int k = 0; k < naux; k++) idx[nnz] = pl->t[aux_i[k]].aux, val[nnz++] = 0.0 - pl->t[aux_i[k]].pb;
     /* Coefficients in W per scaled unit. */
-    for (int j = 0; j < n; j++) row[j] *= S;
-    add_global(qp, row, rhs - pl->p_bus[b], ROW_BUS + b);
+    for (int e = 0; e < nnz; e++) val[e] *= S;
+    add_global_sparse(qp, idx, val, nnz, rhs - pl->p_bus[b], ROW_BUS + b);
   }
   return 1;
 }
@@ -827,8 +855,9 @@ static void emit(const ms_alloc *a, ms_alloc_state *s, const plan *pl, const dou
       c->angle[i] = ms_wrap_pi(s->azimuth[i] + dlt);
     }
     if (!pl->t[i].avail) c->thrust[i] = 0;
-    double T = c->thrust[i], ang = c->angle[i];
-    double X = T * cos(ang), Y = T * sin(ang);
+    double T = c->thrust[i], ang = c->angle[i], ca = cos(ang), sa = sin(ang);
+    double X = T * ca, Y = T * sa;
+    s->az_memo[i] = ang, s->az_cs[i][0] = ca, s->az_cs[i][1] = sa;
     res->thrust[i] = T, res->azimuth[i] = ang;
     res->tau_achieved[0] += X, res->tau_achieved[1] += Y;
     res->tau_achieved[2] += t->x * Y - t->y * X;
@@ -1084,6 +1113,9 @@ static ms_status alloc_solve(const ms_alloc *a, ms_alloc_state *s, const double 
   plan pl;
   cmd c;
   plan_build(a, s, l, &pl);
+  for (int i = 0; i < a->def.n; i++)
+    if (pl.t[i].h != 0)
+      s->h_memo[i] = pl.t[i].h, s->h_cs[i][0] = pl.t[i].ch, s->h_cs[i][1] = pl.t[i].sh;
   res->iterations = 0, res->warm_rows = 0, res->phase = 0, res->n_vars = res->n_rows = 0;
   res->rate_relaxed = pl.relaxed;
   res->qp_status = MS_ALLOC_QP_OPTIMAL;

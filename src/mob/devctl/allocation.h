@@ -162,6 +162,11 @@ typedef struct ms_alloc_state {
   ms_alloc_warm warm_sat;                 /* and of the last saturated (phase 2) one */
   int last_phase;                         /* QP phase of the last answer (0: none) */
   int64_t calls;                          /* solves since init */
+  /* Memo of the step's trigonometry, the same values as computing them afresh:
+   * cos and sin of az_memo[i] (the last command's angle), and of h_memo[i] (thruster
+   * i's last cone half-width) [rad, -]. Zero (init): none. */
+  double az_memo[MS_ALLOC_MAX_THRUSTERS], az_cs[MS_ALLOC_MAX_THRUSTERS][2];
+  double h_memo[MS_ALLOC_MAX_THRUSTERS], h_cs[MS_ALLOC_MAX_THRUSTERS][2];
 } ms_alloc_state;
 
 /* Zero thrust; azimuths from azimuth0 (NULL: the definition's angles). */

@@ -1,8 +1,9 @@
 /* The QP allocation's block solver (allocation_bqp.c) against the general dense solver
  * (ms_alloc_solve_reference): the same answer to 1e-9 on random feasible and saturated
  * demands with sectors, power limits and failed thrusters; the block solver's own
- * solution checked on the pure QP level; and the caller's state surviving a snapshot
- * (memcpy) with bit-identical following calls. */
+ * solution checked on the pure QP level; the caller's state surviving a snapshot
+ * (memcpy) with bit-identical following calls; and its trigonometry memo changing no
+ * bit. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -301,12 +302,72 @@ static void state_survives_snapshot(void **state) {
   assert_memory_equal(&after[0], &after[1], sizeof after[0]);
 }
 
+static void clear_memo(ms_alloc_state *s) {
+  memset(s->az_memo, 0, sizeof s->az_memo), memset(s->az_cs, 0, sizeof s->az_cs);
+  memset(s->h_memo, 0, sizeof s->h_memo), memset(s->h_cs, 0, sizeof s->h_cs);
+}
+
+/* The state's trigonometry memo (cos, sin of the last angle and cone half-width) only
+ * saves work: with it cleared before every call, and with an angle edited by hand
+ * behind its back, every method gives the same bits (result and the rest of the
+ * state) on the module's sequence with storms, a failure and a power cut, and on
+ * random layouts with sectors and varying dt. */
+static void memo_changes_nothing(void **state) {
+  (void)state;
+  ms_rng g;
+  ms_rng_seed(&g, 31);
+  long calls = 0;
+  for (int layout = 0; layout < 13; layout++) {
+    ms_alloc_def d = layout == 0 ? ms_alloc_def_mob_module() : random_def(&g);
+    for (int m = 0; m < MS_ALLOC_METHOD_COUNT; m++) {
+      d.method = (ms_alloc_method)m;
+      ms_alloc a;
+      ms_error err;
+      assert_int_equal(ms_alloc_compile(&d, &a, &err), MS_OK);
+      ms_alloc_state s[2];
+      ms_alloc_state_init(&a, &s[0], NULL), ms_alloc_state_init(&a, &s[1], NULL);
+      ms_alloc_limits l = ms_alloc_limits_default();
+      if (layout == 0)
+        for (int b = 0; b < 4; b++) l.p_available[b] = 20e6;
+      ms_rng gt;
+      ms_rng_seed(&gt, 5 + (uint64_t)layout);
+      double f[3] = {0, 0, 0};
+      const double mean[3] = {3.0e6, 1.5e6, 5.0e7}, sigma[3] = {2.0e6, 2.0e6, 1.5e8};
+      for (int k = 0; k < 400; k++) {
+        if (layout == 0 && k == 200) l.available[5] = 0;
+        if (layout == 0 && k == 300) l.p_available[2] = 8e6;
+        if (layout > 0 && k % 50 == 0) random_limits(&gt, &a, &l);
+        double gain = (k / 40) % 3 == 2 ? 2.2 : 1.0, tau[3];
+        for (int j = 0; j < 3; j++) {
+          f[j] = 0.98 * f[j] + 0.2 * sigma[j] * ms_rng_normal(&gt);
+          tau[j] = gain * (mean[j] + f[j]) * (layout == 0 ? 1 : 0.3);
+        }
+        if (k == 123)
+          for (int i = 0; i < 2; i++) s[i].azimuth[0] = ms_wrap_pi(s[i].azimuth[0] + 0.1);
+        clear_memo(&s[1]);
+        ms_alloc_result r[2];
+        for (int i = 0; i < 2; i++) {
+          memset(&r[i], 0, sizeof r[i]);
+          assert_int_equal(ms_alloc_solve(&a, &s[i], tau, &l, &r[i], &err), MS_OK);
+        }
+        assert_memory_equal(&r[0], &r[1], sizeof r[0]);
+        ms_alloc_state t0 = s[0], t1 = s[1];
+        clear_memo(&t0), clear_memo(&t1);
+        assert_memory_equal(&t0, &t1, sizeof t0);
+        calls++;
+      }
+    }
+  }
+  printf("memo: %ld calls bit for bit the same\n", calls);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(block_solver_matches_reference),
       cmocka_unit_test(module_sequence_matches_reference),
       cmocka_unit_test(block_qp_against_dense),
       cmocka_unit_test(state_survives_snapshot),
+      cmocka_unit_test(memo_changes_nothing),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
