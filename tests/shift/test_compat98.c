@@ -262,6 +262,58 @@ static void bounce(void **state) {
   trace_free(&t);
 }
 
+/* The 1998 order's state (the potential transitions, the list order) is the world's:
+ * a snapshot taken at step 700 of road98 (N = 100) and restored into another world
+ * continues with the same transitions as the original. */
+static void snapshot_continues(void **state) {
+  (void)state;
+  ms_shift_options opt = ms_shift_options_default();
+  const char *defs[1] = {"N=100"};
+  opt.defines = defs;
+  opt.n_defines = 1;
+  ms_shift_program *p = NULL;
+  ms_error err;
+  assert_int_equal(ms_shift_parse_file(COMPAT "/road98.hs", &opt, &p, &err), MS_OK);
+  ms_shift_model *sm = NULL;
+  assert_int_equal(ms_shift_lower(p, NULL, &sm, &err), MS_OK);
+  ms_world_def d = ms_world_def_default();
+  d.semantics = MS_SEM_SHIFT;
+  d.step = 0.01;
+  d.sweep = MS_SWEEP_RESTART;
+  ms_world *a = ms_world_create(ms_shift_model_kernel(sm), &d, &err);
+  ms_world *b = ms_world_create(ms_shift_model_kernel(sm), &d, &err);
+  assert_non_null(a);
+  assert_non_null(b);
+  assert_int_equal(ms_world_run_steps(a, 700), MS_OK);
+  ms_snapshot *snap = ms_world_snapshot(a, &err);
+  assert_non_null(snap);
+  assert_int_equal(ms_world_restore(b, snap, &err), MS_OK);
+  FILE *fa = tmpfile(), *fb = tmpfile();
+  ms_world_trace_transitions(a, fa);
+  ms_world_trace_transitions(b, fb);
+  assert_int_equal(ms_world_run_steps(a, 1000), MS_OK);
+  assert_int_equal(ms_world_run_steps(b, 1000), MS_OK);
+  trace ta = read_trace(fa, 0.01), tb = read_trace(fb, 0.01);
+  assert_true(ta.n > 100);
+  assert_int_equal(ta.n, tb.n);
+  static char x[1 << 16], y[1 << 16];
+  for (size_t i = 0; i < ta.n; i++) {
+    normalise(&ta.c[i], x, sizeof x);
+    normalise(&tb.c[i], y, sizeof y);
+    assert_string_equal(x, y);
+  }
+  assert_int_equal(ms_world_hash(a), ms_world_hash(b));
+  trace_free(&ta);
+  trace_free(&tb);
+  fclose(fa);
+  fclose(fb);
+  ms_snapshot_free(snap);
+  ms_world_free(a);
+  ms_world_free(b);
+  ms_shift_model_free(sm);
+  ms_shift_program_free(p);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(linklist),     cmocka_unit_test(ljoin),
@@ -270,7 +322,7 @@ int main(void) {
       cmocka_unit_test(particle),     cmocka_unit_test(precedence),
       cmocka_unit_test(setupprec),    cmocka_unit_test(cfunction),
       cmocka_unit_test(road98_100),   cmocka_unit_test(road98_1000),
-      cmocka_unit_test(bounce),
+      cmocka_unit_test(bounce),       cmocka_unit_test(snapshot_continues),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
