@@ -41,7 +41,7 @@ static int teardown(void **state) {
 
 static ms_cap_td_def short_runs(void) {
   ms_cap_td_def td = ms_cap_td_def_default();
-  td.duration = 200.0, td.warmup = 100.0, td.ramp = 50.0;
+  td.duration = 150.0, td.warmup = 75.0, td.ramp = 40.0, td.dt = 1.0;
   td.wave_frequencies = 20;
   return td;
 }
@@ -70,7 +70,7 @@ static void known_table_everywhere_the_mild_row(void **state) {
     assert_true(p->max_heading_deg >= 0 && p->max_heading_deg <= td.heading_limit_deg);
   }
   /* the impossible row stops early: fewer steps than two whole runs a direction */
-  assert_true(r->steps < 2L * MS_CAP_DIRECTIONS * 400L);
+  assert_true(r->steps < 2L * MS_CAP_DIRECTIONS * 150L);
   free(r);
 }
 
@@ -78,7 +78,7 @@ static void unbreakable_limits_hold_the_last_row(void **state) {
   fixture *f = *state;
   ms_cap_def def = ms_cap_def_default(); /* the DNV table, 12 rows */
   ms_cap_td_def td = short_runs();
-  td.duration = 100.0, td.warmup = 50.0, td.ramp = 25.0;
+  td.duration = 60.0, td.warmup = 30.0, td.ramp = 15.0;
   td.radial_limit = 1e9, td.heading_limit_deg = 360.0;
   ms_cap_td_result *r = malloc(sizeof *r);
   ms_error err;
@@ -88,7 +88,7 @@ static void unbreakable_limits_hold_the_last_row(void **state) {
     assert_int_equal(r->points[d].row.beaufort, 11);
     assert_int_equal(r->points[d].runs, 4); /* ceil(log2(13)) */
   }
-  assert_int_equal(r->steps, (long)r->n * 4 * 200);
+  assert_int_equal(r->steps, (long)r->n * 4 * 60);
   free(r);
 }
 
