@@ -404,6 +404,36 @@ typedef struct ms_dp_handles {
 ms_status ms_dp_system_add(const ms_dp_system *s, ms_world *w, ms_dp_handles *out,
                            ms_error *err);
 
+/* A scenario compiled for one DP system: its commands are data the world's Scenario
+ * component runs (its data block points to the compiled list; one transition of the
+ * Scenario type takes every command of one kind of target and event), not part of the
+ * model, so one model serves every scenario of a design and environment. A world
+ * snapshotted at T continues under another scenario whose commands up to T are the same
+ * (times and content), whose ramp, initial set point and mode are the same, and whose
+ * moves' and transits' speeds give the same set-point reference model
+ * (ms_dp_scenario_compatible): ms_world_restore, then ms_dp_system_set_scenario. */
+typedef struct ms_dp_scenario ms_dp_scenario;
+
+/* Compiles scen for s (targets checked against the DP system as at creation); scen must
+ * outlive the result. A lone module's DP system only (not a MOB's). */
+ms_status ms_dp_scenario_compile(const ms_dp_system *s, const ms_scenario_def *scen,
+                                 ms_dp_scenario **out, ms_error *err);
+void ms_dp_scenario_free(ms_dp_scenario *p);
+/* The scenario the system was created with (owned by s). */
+const ms_dp_scenario *ms_dp_system_scenario(const ms_dp_system *s);
+/* The time up to which a and b run alike [s]: INFINITY when they are the same in every
+ * command; -1 when they differ from the start (ramp, initial set point or mode, or the
+ * set-point reference model the transits' speeds shape); else the time of the first
+ * command that differs (commands before it are the same). A world at a time before it
+ * may switch from a to b. */
+double ms_dp_scenario_common(const ms_scenario_def *a, const ms_scenario_def *b);
+/* Makes w (with the handles h of ms_dp_system_add) run p from now on: between steps,
+ * typically after ms_world_restore of a snapshot taken under another scenario that
+ * agrees with p up to now (ms_dp_scenario_common); the commands already taken are not
+ * taken again. MS_ERR_ARG when p is of another system or has fewer commands than taken. */
+ms_status ms_dp_system_set_scenario(const ms_dp_system *s, ms_world *w, const ms_dp_handles *h,
+                                    const ms_dp_scenario *p, ms_error *err);
+
 /* Everything one DP module shows at the world's current time (one call per step). */
 typedef struct ms_dp_output {
   ms_mob_output mob;     /* the Module's outputs: pose, velocities, loads, points */

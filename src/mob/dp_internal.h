@@ -72,6 +72,7 @@ typedef struct dp_devctl_vars {
 
 typedef struct dp_controller_vars {
   int devctl, module;                 /* links */
+  int scenario;                       /* link: the Scenario (the reference models) */
   int t_ctl;                          /* state: time of the last control step */
   int sp[3];                          /* state: set point north, east [m], heading [rad] */
   int move_cmd;                       /* state: scenario command index of a move, -1 */
@@ -82,11 +83,31 @@ typedef struct dp_controller_vars {
   int eta_ref[3];                     /* outputs: reference pose [m, m, rad] */
 } dp_controller_vars;
 
+/* The Scenario's links: one per kind of command target (DP_LINK_*), pointing at the
+ * target of the next command of that kind (set when the command before it is taken). */
+enum {
+  DP_LINK_THRUSTER = 0, DP_LINK_BUS, DP_LINK_POSREF, DP_LINK_GYRO, DP_LINK_WIND,
+  DP_LINK_CONTROLLER, DP_LINK_MOB, /* + a MOB device's kind - 1 */
+  DP_LINK_COUNT = DP_LINK_MOB + 3
+};
+#define DP_MAX_CHANNELS 160
+
 typedef struct dp_scenario_vars {
   int next;       /* state: index of the next command */
   int ramp;       /* output: environmental load factor [-], connected to the Module */
-  int target[MS_DP_MAX_COMMANDS + 1]; /* link of command k to its device or controller */
+  int link[DP_LINK_COUNT]; /* links by kind of target (-1: none in this model) */
+  int per_command;         /* a MOB's: a channel and a link per command of its scenario */
 } dp_scenario_vars;
+
+/* A channel: one transition of the Scenario type that takes every command of one kind
+ * of target and one event (a synchronisation through link `link` with the target
+ * type's event `event`, -1 none; or, own >= 0, the Scenario's own exported event). */
+typedef struct dp_channel {
+  int var;   /* the Scenario's link variable it synchronises through (-1: none) */
+  int link;  /* DP_LINK_*; -1 for an own event */
+  int event; /* event of the target type, -1: none */
+  int own;   /* the Scenario's own event, -1: none */
+} dp_channel;
 
 /* A scenario command with its target resolved: the component its link points to
  * (device table and index, or the controller) and the open event it synchronises with
@@ -98,7 +119,37 @@ typedef struct dp_command {
   int module;     /* MOB: the module whose device or controller it is (0 alone) */
   int mob_kind;   /* DP_DEV_MOB: the kind of MOB device (the hook's) */
   char event[32]; /* the event it synchronises with; DP_DEV_SCENARIO: its own event */
+  int link;       /* DP_LINK_* of its target; -1: none (DP_DEV_SCENARIO) */
+  int channel;    /* the Scenario's transition that takes it */
 } dp_command;
+
+/* A scenario compiled for a DP system: its commands resolved (targets, events, the
+ * Scenario's channel of each) and its reference models. Immutable: a world runs one,
+ * which its Scenario component's data block points to, so one model serves every
+ * scenario (ms_dp_scenario in dp.h). */
+struct ms_dp_scenario {
+  const struct ms_dp_system *sys;
+  const ms_scenario_def *scen;
+  int n_cmd;                               /* the scenario's, after an implicit first
+                                              mode command when it starts in another */
+  dp_command cmd[MS_DP_MAX_COMMANDS + 1];
+  ms_scen_command_def initial_mode;        /* that implicit command */
+  ms_refmodel ref[MS_DP_MAX_COMMANDS + 1]; /* [0] set points; [1 + k] command k's move */
+};
+typedef struct ms_dp_scenario dp_scen_prog;
+
+/* The Scenario component's data block: the scenario it runs and each command's target
+ * in this world. */
+typedef struct dp_scen_block {
+  const dp_scen_prog *prog;
+  ms_cid target[MS_DP_MAX_COMMANDS + 1];
+} dp_scen_block;
+
+/* The scenario a world runs, from its Scenario component sc (inside callbacks). */
+static inline const dp_scen_prog *dp_prog_of(ms_eval *ev, ms_cid sc) {
+  const dp_scen_block *b = ms_data_of(ev, sc);
+  return b->prog;
+}
 
 enum {
   DP_DEV_NONE = 0, DP_DEV_THRUSTER, DP_DEV_BUS, DP_DEV_POSREF, DP_DEV_GYRO, DP_DEV_WIND,
@@ -117,6 +168,7 @@ typedef struct dp_mob_hook {
   int (*device)(const void *ctx, const char *name, int *index);
   /* The open event of a failure (or a repair: failure -1) of a kind; 0 if impossible. */
   int (*failure_event)(const void *ctx, int kind, int failure, char *event, size_t n);
+  int n_kinds; /* its device kinds are 1 .. n_kinds (at most 3) */
   const ms_type *(*device_type)(const void *ctx, int kind);
   /* What the command writes into its MOB device besides the synchronisation. */
   void (*writes)(const void *ctx, ms_eval *ev, const dp_command *c, ms_cid target);
@@ -148,17 +200,15 @@ struct ms_dp_system {
   ms_alloc alloc;
   ms_pid pid;
   ms_transit transit;
-  ms_refmodel ref[MS_DP_MAX_COMMANDS + 1]; /* [0] set points; [1 + k] command k's move */
   ms_controller_instance *plugin;          /* NULL without a plug-in */
   double m[9], d[9];                       /* the module's M and D */
 
   /* scenario */
   const dp_mob_hook *hook;                 /* NULL: a lone module */
-  int n_cmd;                               /* the scenario's, after an implicit first
-                                              mode command when it starts in another */
-  dp_command cmd[MS_DP_MAX_COMMANDS + 1];
-  ms_scen_command_def initial_mode;        /* that implicit command */
-  dp_user cmd_user[MS_DP_MAX_COMMANDS + 1];
+  dp_scen_prog *prog;                      /* the scenario of the system's creation */
+  int n_chan;                              /* the Scenario type's channels */
+  dp_channel chan[DP_MAX_CHANNELS];
+  dp_user chan_user[DP_MAX_CHANNELS];
 
   /* types and their variables */
   ms_type *t_thr, *t_bus, *t_sum, *t_posref, *t_gyro, *t_wind, *t_devctl, *t_ctl, *t_scen;
@@ -184,8 +234,8 @@ struct ms_dp_system {
  * due and is not a MOB command (those wait for the supervisor, sometimes long: a sensor
  * that waited for them would stop sampling). Sensors sample after the device commands of
  * their instant. */
-static inline int dp_device_command_due(const struct ms_dp_system *s, int next, double t) {
-  return next < s->n_cmd && s->cmd[next].def->at <= t && s->cmd[next].device != DP_DEV_SCENARIO;
+static inline int dp_device_command_due(const dp_scen_prog *p, int next, double t) {
+  return next < p->n_cmd && p->cmd[next].def->at <= t && p->cmd[next].device != DP_DEV_SCENARIO;
 }
 
 /* The DP file's allocator as the DP system compiles it (force on the hull: thrust
@@ -214,7 +264,18 @@ ms_status dp_add_parts(const struct ms_dp_system *s, ms_world *w, ms_cid scenari
                        ms_dp_handles *h, ms_error *err);
 /* The component command k's link points to among the DP devices of h (nil for a MOB
  * device or a MOB command). */
-ms_cid dp_command_target(const struct ms_dp_system *s, const ms_dp_handles *h, int k);
+ms_cid dp_command_target(const dp_scen_prog *p, const ms_dp_handles *h, int k);
+
+/* Compiles scen for s (commands resolved against the DP system and, for a MOB, its
+ * hook; reference models). Channels are bound once the Scenario type exists
+ * (dp_prog_bind); dp_build_scenario binds s->prog. */
+ms_status dp_prog_compile(const struct ms_dp_system *s, const ms_scenario_def *scen,
+                          dp_scen_prog *p, ms_error *err);
+ms_status dp_prog_bind(const struct ms_dp_system *s, dp_scen_prog *p, ms_error *err);
+/* Makes the world's Scenario component sc run p: its targets (target[k] of command k,
+ * MS_NIL for none) and the link of its next command. */
+ms_status dp_prog_use(const struct ms_dp_system *s, ms_world *w, ms_cid sc,
+                      const dp_scen_prog *p, const ms_cid *target, ms_error *err);
 
 /* Initial data-block contents that need the component's index (after creation). */
 ms_status dp_devctl_start(const struct ms_dp_system *s, ms_world *w, ms_cid c);

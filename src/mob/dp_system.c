@@ -212,8 +212,9 @@ void dp_alloc_def(const ms_dp_def *dp, ms_alloc_def *ad) {
 }
 
 /* The reference model for set points (index 0) and one per move command (1 + k). */
-static ms_status compile_refmodel(const ms_dp_system *s, const ms_scen_command_def *move,
-                                  ms_refmodel *out, ms_error *err) {
+static ms_status compile_refmodel(const ms_dp_system *s, const ms_scenario_def *scen,
+                                  const ms_scen_command_def *move, ms_refmodel *out,
+                                  ms_error *err) {
   const ms_dp_manoeuvre_def *f = &s->dp->controller.manoeuvring;
   ms_refmodel_def d = ms_refmodel_def_default();
   for (int i = 0; i < 3; i++) {
@@ -222,9 +223,9 @@ static ms_status compile_refmodel(const ms_dp_system *s, const ms_scen_command_d
   }
   d.speed_max = move && move->speed > 0 ? move->speed : f->speed;
   /* set points after a transit start from its speed: the reference must be able to */
-  for (int k = 0; !move && k < s->scen->n_commands; k++)
-    if (s->scen->commands[k].command == MS_CMD_TRANSIT && s->scen->commands[k].speed > d.speed_max)
-      d.speed_max = s->scen->commands[k].speed;
+  for (int k = 0; !move && k < scen->n_commands; k++)
+    if (scen->commands[k].command == MS_CMD_TRANSIT && scen->commands[k].speed > d.speed_max)
+      d.speed_max = scen->commands[k].speed;
   d.accel_max = f->acceleration;
   d.rate_max = f->turn_rate_deg * MS_DEG;
   d.yaw_accel_max = f->turn_accel_deg * MS_DEG;
@@ -264,13 +265,6 @@ static ms_status compile_control(ms_dp_system *s, ms_error *err) {
   td.wind_ff = f->wind_feedforward;
   if ((st = ms_transit_compile(&td, s->m, s->d, &s->transit, err)) != MS_OK)
     return ms_error_set(err, st, "%s: controller.transit: %s", src, err->message);
-  if ((st = compile_refmodel(s, NULL, &s->ref[0], err)) != MS_OK)
-    return ms_error_set(err, st, "%s: controller.manoeuvring: %s", src, err->message);
-  for (int k = 0; k < s->scen->n_commands; k++)
-    if (s->scen->commands[k].command == MS_CMD_MOVE &&
-        (st = compile_refmodel(s, &s->scen->commands[k], &s->ref[1 + k], err)) != MS_OK)
-      return ms_error_set_at(err, st, s->scen->source, s->scen->commands[k].line,
-                             s->scen->commands[k].col, "commands[%d]: %s", k, err->message);
   if (f->kind == MS_DP_CONTROLLER_PLUGIN) {
     const char *names[MS_DP_MAX_PARAMS];
     double values[MS_DP_MAX_PARAMS];
@@ -327,11 +321,11 @@ static int failure_event(int device, int f, char *event, size_t n) {
 /* Command k of the scenario: its target and event, checked against the DP system.
  * tripped[] follows the generators the commands trip, so the trip of a bus's last
  * generator blacks the bus out. */
-static ms_status resolve_command(ms_dp_system *s, int k, unsigned tripped[], dp_command *r,
-                                 ms_error *err) {
-  const ms_scen_command_def *c = &s->scen->commands[k];
+static ms_status resolve_command(const ms_dp_system *s, const ms_scenario_def *scen, int k,
+                                 unsigned tripped[], dp_command *r, ms_error *err) {
+  const ms_scen_command_def *c = &scen->commands[k];
   const ms_dp_def *dp = s->dp;
-  const char *src = s->scen->source;
+  const char *src = scen->source;
   const dp_mob_hook *hook = s->hook;
   r->def = c, r->device = DP_DEV_NONE, r->index = k, r->module = 0, r->mob_kind = 0;
   r->event[0] = '\0';
@@ -413,24 +407,41 @@ static ms_status resolve_command(ms_dp_system *s, int k, unsigned tripped[], dp_
 }
 
 /* The scenario's commands, after an implicit first mode command when the scenario
- * starts the controller in a mode other than station keeping. */
-static ms_status resolve_commands(ms_dp_system *s, ms_error *err) {
+ * starts the controller in a mode other than station keeping, and its reference
+ * models (set points; each move's path). */
+ms_status dp_prog_compile(const ms_dp_system *s, const ms_scenario_def *scen, dp_scen_prog *p,
+                          ms_error *err) {
   unsigned tripped[MS_DP_MAX_BUSES] = {0};
-  s->n_cmd = 0;
-  if (s->scen->initial_mode != MS_CONTROL_STATION_KEEPING) {
-    ms_scen_command_def *c = &s->initial_mode;
+  const char *src = s->dp->source;
+  ms_status st;
+  p->sys = s, p->scen = scen, p->n_cmd = 0;
+  if (scen->n_commands < 0 || scen->n_commands > MS_DP_MAX_COMMANDS)
+    return ms_error_set(err, MS_ERR_ARG, "dp system: %d scenario commands (0..%d)",
+                        scen->n_commands, MS_DP_MAX_COMMANDS);
+  if (scen->initial_mode != MS_CONTROL_STATION_KEEPING) {
+    ms_scen_command_def *c = &p->initial_mode;
     memset(c, 0, sizeof *c);
-    c->command = MS_CMD_MODE, c->mode = s->scen->initial_mode;
-    dp_command *r = &s->cmd[s->n_cmd++];
+    c->command = MS_CMD_MODE, c->mode = scen->initial_mode;
+    dp_command *r = &p->cmd[p->n_cmd++];
     r->def = c, r->device = DP_DEV_NONE, r->index = -1;
     snprintf(r->event, sizeof r->event, "%s", ms_controller_mode_name((ms_controller_mode)c->mode));
     if (c->mode == MS_CONTROL_PLUGIN && !s->plugin)
       return ms_error_set(err, MS_ERR_SCHEMA, "%s: mode plugin, but %s has no controller plug-in",
-                          s->scen->source, s->dp->source);
+                          scen->source, s->dp->source);
   }
-  for (int k = 0; k < s->scen->n_commands; k++) {
-    ms_status st = resolve_command(s, k, tripped, &s->cmd[s->n_cmd++], err);
-    if (st != MS_OK) return st;
+  for (int k = 0; k < scen->n_commands; k++)
+    if ((st = resolve_command(s, scen, k, tripped, &p->cmd[p->n_cmd++], err)) != MS_OK) return st;
+  if ((st = compile_refmodel(s, scen, NULL, &p->ref[0], err)) != MS_OK)
+    return ms_error_set(err, st, "%s: controller.manoeuvring: %s", src, err->message);
+  for (int k = 0; k < scen->n_commands; k++) {
+    const ms_scen_command_def *c = &scen->commands[k];
+    if (c->command != MS_CMD_MOVE) continue;
+    if (c->n_waypoints < 1 || c->n_waypoints > MS_DP_MAX_WAYPOINTS)
+      return ms_error_set(err, MS_ERR_ARG, "dp system: scenario commands[%d]: %d waypoints", k,
+                          c->n_waypoints);
+    if ((st = compile_refmodel(s, scen, c, &p->ref[1 + k], err)) != MS_OK)
+      return ms_error_set_at(err, st, scen->source, c->line, c->col, "commands[%d]: %s", k,
+                             err->message);
   }
   return MS_OK;
 }
@@ -486,9 +497,11 @@ static ms_status system_build(ms_dp_system *s, ms_model *model, int with_scenari
   memcpy(s->m, p->m, sizeof s->m);
   memcpy(s->d, p->dl, sizeof s->d);
   ms_status st;
+  if (!(s->prog = calloc(1, sizeof *s->prog)))
+    return ms_error_set(err, MS_ERR_NOMEM, "dp system: out of memory");
   if ((st = check_counts(s->dp, s->scen, err)) || (st = compile_devices(s, err)) ||
       (st = compile_sensors(s, err)) || (st = compile_devctl(s, err)) ||
-      (st = compile_control(s, err)) || (st = resolve_commands(s, err)))
+      (st = compile_control(s, err)) || (st = dp_prog_compile(s, s->scen, s->prog, err)))
     return st;
   s->model = model;
   if ((st = ms_mob_system_create_in(s->model, s->mod, s->env, s->dt, &s->mob, err)) != MS_OK)
@@ -562,6 +575,7 @@ void ms_dp_system_free(ms_dp_system *s) {
   dp_ext_release(s); /* the SHIFT program goes before the model it was lowered into */
   if (s->owns_model) ms_model_free(s->model);
   ms_controller_plugin_unload(s->plugin);
+  free(s->prog);
   free(s);
 }
 
@@ -629,6 +643,7 @@ ms_status dp_add_parts(const ms_dp_system *s, ms_world *w, ms_cid scenario, int 
   DP_TRY(ms_world_set_link(w, h->devctl, vd->thrust_sum, h->thrust_sum));
   DP_TRY(ms_world_set_link(w, h->controller, s->vc.devctl, h->devctl));
   DP_TRY(ms_world_set_link(w, h->controller, s->vc.module, h->module));
+  DP_TRY(ms_world_set_link(w, h->controller, s->vc.scenario, scenario));
   for (int b = 0; b < s->power.n_buses; b++)
     DP_TRY(ms_world_set_add(w, h->devctl, vd->buses, h->bus[b]));
   for (int i = 0; i < s->n_thr; i++) {
@@ -667,8 +682,8 @@ ms_status dp_add_parts(const ms_dp_system *s, ms_world *w, ms_cid scenario, int 
   return MS_OK;
 }
 
-ms_cid dp_command_target(const ms_dp_system *s, const ms_dp_handles *h, int k) {
-  const dp_command *c = &s->cmd[k];
+ms_cid dp_command_target(const dp_scen_prog *p, const ms_dp_handles *h, int k) {
+  const dp_command *c = &p->cmd[k];
   int i = c->index;
   switch (c->device) {
   case DP_DEV_THRUSTER: return h->thruster[i];
@@ -681,6 +696,9 @@ ms_cid dp_command_target(const ms_dp_system *s, const ms_dp_handles *h, int k) {
   }
 }
 
+static ms_status use_scenario(const ms_dp_system *s, ms_world *w, const ms_dp_handles *h,
+                              const dp_scen_prog *p, ms_error *err);
+
 ms_status ms_dp_system_add(const ms_dp_system *s, ms_world *w, ms_dp_handles *h,
                            ms_error *err) {
   if (!s || !w || !h) return ms_error_set(err, MS_ERR_ARG, "dp system: NULL argument");
@@ -690,11 +708,89 @@ ms_status ms_dp_system_add(const ms_dp_system *s, ms_world *w, ms_dp_handles *h,
   ms_status st = make(w, s->t_scen, -1, 0, &scenario, err);
   if (st == MS_OK) st = dp_add_parts(s, w, scenario, 0, h, err);
   if (st != MS_OK) return st;
-  /* each command's link: its device, or the controller */
-  for (int k = 0; k < s->n_cmd; k++)
-    if ((st = ms_world_set_link(w, scenario, s->vsc.target[k], dp_command_target(s, h, k))))
-      return world_error(w, st, err);
+  return use_scenario(s, w, h, s->prog, err);
+}
+
+/* ---------------------------------------------------------------- scenarios -- */
+
+/* Each command's target in w: its device, or the controller. */
+static ms_status use_scenario(const ms_dp_system *s, ms_world *w, const ms_dp_handles *h,
+                              const dp_scen_prog *p, ms_error *err) {
+  ms_cid target[MS_DP_MAX_COMMANDS + 1];
+  for (int k = 0; k < p->n_cmd; k++) target[k] = dp_command_target(p, h, k);
+  return dp_prog_use(s, w, h->scenario, p, target, err);
+}
+
+ms_status ms_dp_scenario_compile(const ms_dp_system *s, const ms_scenario_def *scen,
+                                 ms_dp_scenario **out, ms_error *err) {
+  if (!s || !scen || !out) return ms_error_set(err, MS_ERR_ARG, "dp scenario: NULL argument");
+  *out = NULL;
+  if (s->hook) return ms_error_set(err, MS_ERR_ARG, "dp scenario: a MOB's DP system");
+  dp_scen_prog *p = calloc(1, sizeof *p);
+  if (!p) return ms_error_set(err, MS_ERR_NOMEM, "dp scenario: out of memory");
+  ms_status st = dp_prog_compile(s, scen, p, err);
+  if (st == MS_OK) st = dp_prog_bind(s, p, err);
+  if (st != MS_OK) {
+    free(p);
+    return st;
+  }
+  *out = p;
   return MS_OK;
+}
+
+void ms_dp_scenario_free(ms_dp_scenario *p) { free(p); }
+
+const ms_dp_scenario *ms_dp_system_scenario(const ms_dp_system *s) { return s ? s->prog : NULL; }
+
+ms_status ms_dp_system_set_scenario(const ms_dp_system *s, ms_world *w, const ms_dp_handles *h,
+                                    const ms_dp_scenario *p, ms_error *err) {
+  if (!s || !w || !h || !p) return ms_error_set(err, MS_ERR_ARG, "dp system: NULL argument");
+  if (p->sys != s) return ms_error_set(err, MS_ERR_ARG, "dp system: a scenario of another system");
+  return use_scenario(s, w, h, p, err);
+}
+
+static int same_waypoints(const ms_scen_command_def *a, const ms_scen_command_def *b) {
+  if (a->n_waypoints != b->n_waypoints) return 0;
+  for (int k = 0; k < a->n_waypoints; k++)
+    if (a->waypoints[k].north != b->waypoints[k].north ||
+        a->waypoints[k].east != b->waypoints[k].east ||
+        a->waypoints[k].heading_deg != b->waypoints[k].heading_deg)
+      return 0;
+  return 1;
+}
+
+/* What the DP system compiles of a command (not its file position). */
+static int same_command(const ms_scen_command_def *a, const ms_scen_command_def *b) {
+  return a->at == b->at && a->command == b->command && !strcmp(a->target, b->target) &&
+         !strcmp(a->module, b->module) && a->failure == b->failure && a->mode == b->mode &&
+         a->position[0] == b->position[0] && a->position[1] == b->position[1] &&
+         a->heading_deg == b->heading_deg && a->has_position == b->has_position &&
+         a->has_heading == b->has_heading && a->speed == b->speed && a->rate == b->rate &&
+         a->direction_deg == b->direction_deg && a->magnitude == b->magnitude &&
+         a->factor == b->factor && a->generator == b->generator && same_waypoints(a, b);
+}
+
+/* The fastest transit: it shapes the set-point reference model from the start. */
+static double transit_speed(const ms_scenario_def *s) {
+  double v = 0;
+  for (int k = 0; k < s->n_commands; k++)
+    if (s->commands[k].command == MS_CMD_TRANSIT && s->commands[k].speed > v)
+      v = s->commands[k].speed;
+  return v;
+}
+
+double ms_dp_scenario_common(const ms_scenario_def *a, const ms_scenario_def *b) {
+  if (a == b) return INFINITY;
+  if (a->ramp != b->ramp || a->set_point[0] != b->set_point[0] ||
+      a->set_point[1] != b->set_point[1] || a->heading_deg != b->heading_deg ||
+      a->initial_mode != b->initial_mode || transit_speed(a) != transit_speed(b))
+    return -1;
+  int n = a->n_commands < b->n_commands ? a->n_commands : b->n_commands;
+  for (int k = 0; k < n; k++)
+    if (!same_command(&a->commands[k], &b->commands[k]))
+      return a->commands[k].at < b->commands[k].at ? a->commands[k].at : b->commands[k].at;
+  if (a->n_commands == b->n_commands) return INFINITY;
+  return a->n_commands > n ? a->commands[n].at : b->commands[n].at;
 }
 
 /* ------------------------------------------------------------------ output -- */

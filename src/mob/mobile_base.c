@@ -145,7 +145,9 @@ ms_status ms_mb_system_create(const ms_mb_def *mb, const ms_mob_module *mod, con
   if (sup) s->sup = *sup;
   s->mb = mb, s->mod = mod, s->env = env, s->dp = dp, s->scen = scen, s->dt = dt;
   s->self = (mb_user){s, 0};
-  s->hook = (dp_mob_hook){s, mb->n_modules, hook_module, hook_device, hook_failure, hook_type, hook_writes};
+  s->hook = (dp_mob_hook){.ctx = s, .n_modules = mb->n_modules, .module_index = hook_module,
+                          .device = hook_device, .failure_event = hook_failure, .n_kinds = 3,
+                          .device_type = hook_type, .writes = hook_writes};
   ms_status st;
   if (!s->sup.build && mb->supervisor[0]) {
     st = ms_error_set(err, MS_ERR_ARG, "%s: supervisor: a SHIFT supervisor is built by "
@@ -290,17 +292,17 @@ static ms_status link_supervisor(const ms_mb_system *s, ms_world *w, ms_mb_handl
 static ms_status link_commands(const ms_mb_system *s, ms_world *w, const ms_mb_handles *h,
                                ms_error *err) {
   const ms_dp_system *dps = s->dps;
-  for (int k = 0; k < dps->n_cmd; k++) {
-    const dp_command *c = &dps->cmd[k];
-    if (c->device == DP_DEV_SCENARIO) continue;
-    ms_cid target = c->device != DP_DEV_MOB ? dp_command_target(dps, &h->module[c->module], k)
-                    : c->mob_kind == MB_DEV_RELSENSOR ? h->relsensor[c->index]
-                    : c->mob_kind == MB_DEV_CONNECTOR ? h->connector[c->index]
-                                                      : h->bridge[c->index];
-    ms_status st = ms_world_set_link(w, h->scenario, dps->vsc.target[k], target);
-    if (st != MS_OK) return world_error(w, st, err);
+  const dp_scen_prog *p = dps->prog;
+  ms_cid target[MS_DP_MAX_COMMANDS + 1];
+  for (int k = 0; k < p->n_cmd; k++) {
+    const dp_command *c = &p->cmd[k];
+    target[k] = c->device == DP_DEV_SCENARIO            ? MS_NIL
+                : c->device != DP_DEV_MOB               ? dp_command_target(p, &h->module[c->module], k)
+                : c->mob_kind == MB_DEV_RELSENSOR ? h->relsensor[c->index]
+                : c->mob_kind == MB_DEV_CONNECTOR ? h->connector[c->index]
+                                                  : h->bridge[c->index];
   }
-  return MS_OK;
+  return dp_prog_use(dps, w, h->scenario, p, target, err);
 }
 
 ms_status ms_mb_system_add(const ms_mb_system *s, ms_world *w, ms_mb_handles *h, ms_error *err) {

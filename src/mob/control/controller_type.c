@@ -69,26 +69,33 @@ static void control_input(ms_eval *ev, const ms_dp_system *s, int mode, ms_contr
 
 /* The reference model of the mode: set points (index 0) or a move's path (1 + k);
  * a change of model starts the new one at rest at the current reference. */
+/* The scenario the world runs (its reference models), through the Scenario link. */
+static const dp_scen_prog *scenario_of(ms_eval *ev, const ms_dp_system *s) {
+  ms_cid sc = ms_get_link(ev, ms_self(ev), s->vc.scenario);
+  return ms_cid_is_nil(sc) ? s->prog : dp_prog_of(ev, sc);
+}
+
 static void reference(ms_eval *ev, const ms_dp_system *s, controller_block *b, int mode,
                       const double sp[3], ms_controller_input *in) {
   const dp_controller_vars *v = &s->vc;
+  const dp_scen_prog *p = scenario_of(ev, s);
   int want = 0;
   if (mode == MS_CONTROL_MANOEUVRING) {
     int k = (int)ms_get_own(ev, v->move_cmd); /* a scenario command's index */
-    if (k >= 0 && k < s->scen->n_commands && s->scen->commands[k].command == MS_CMD_MOVE)
+    if (k >= 0 && k < p->scen->n_commands && p->scen->commands[k].command == MS_CMD_MOVE)
       want = 1 + k;
   }
   if (want != b->ref_index) {
     double eta0[3] = {b->ref.x[0], b->ref.x[1], b->ref.x[2]};
-    ms_refmodel_state_init(&s->ref[want], &b->ref, eta0);
+    ms_refmodel_state_init(&p->ref[want], &b->ref, eta0);
     b->ref_index = want;
-    if (want == 0) ms_refmodel_set_target(&s->ref[0], &b->ref, b->sp_last);
+    if (want == 0) ms_refmodel_set_target(&p->ref[0], &b->ref, b->sp_last);
   }
   if (want == 0 && memcmp(sp, b->sp_last, sizeof b->sp_last) != 0) {
-    ms_refmodel_set_target(&s->ref[0], &b->ref, sp);
+    ms_refmodel_set_target(&p->ref[0], &b->ref, sp);
     memcpy(b->sp_last, sp, sizeof b->sp_last);
   }
-  ms_refmodel_step(&s->ref[want], &b->ref, s->dt);
+  ms_refmodel_step(&p->ref[want], &b->ref, s->dt);
   ms_refmodel_output(&b->ref, in->eta_hat[2], in->eta_ref, in->nu_ref, in->a_ref);
 }
 
@@ -99,20 +106,21 @@ static void reference(ms_eval *ev, const ms_dp_system *s, controller_block *b, i
 static void leave_transit(ms_eval *ev, const ms_dp_system *s, controller_block *b,
                           const ms_controller_input *in, double sp[3]) {
   const dp_controller_vars *v = &s->vc;
+  const dp_scen_prog *p = scenario_of(ev, s);
   int commanded = memcmp(sp, b->sp_last, sizeof b->sp_last) != 0;
-  ms_refmodel_state_init(&s->ref[0], &b->ref, in->eta_hat);
-  ms_refmodel_state_set_velocity(&s->ref[0], &b->ref, in->eta_hat[2], in->nu_hat);
+  ms_refmodel_state_init(&p->ref[0], &b->ref, in->eta_hat);
+  ms_refmodel_state_set_velocity(&p->ref[0], &b->ref, in->eta_hat[2], in->nu_hat);
   b->ref_index = 0;
   if (!commanded) {
     double c = cos(in->eta_hat[2]), sn = sin(in->eta_hat[2]);
     double vn = c * in->nu_hat[0] - sn * in->nu_hat[1], ve = sn * in->nu_hat[0] + c * in->nu_hat[1];
-    double speed = hypot(vn, ve), ahead = speed / (2.0 * s->ref[0].accel_max);
+    double speed = hypot(vn, ve), ahead = speed / (2.0 * p->ref[0].accel_max);
     sp[0] = in->eta_hat[0] + vn * ahead, sp[1] = in->eta_hat[1] + ve * ahead;
     sp[2] = in->eta_hat[2];
     for (int i = 0; i < 3; i++) ms_set(ev, ms_self(ev), v->sp[i], sp[i]);
   }
   memcpy(b->sp_last, sp, sizeof b->sp_last);
-  ms_refmodel_set_target(&s->ref[0], &b->ref, sp);
+  ms_refmodel_set_target(&p->ref[0], &b->ref, sp);
 }
 
 static void *plugin_state(controller_block *b) { return (unsigned char *)b + PLUGIN_OFFSET; }
@@ -148,7 +156,7 @@ static int control_action(ms_eval *ev, void *user) {
   if (!b->started) {
     /* the reference starts at the set point: an initial offset is a step for the law */
     double sp[3] = {ms_get_own(ev, v->sp[0]), ms_get_own(ev, v->sp[1]), ms_get_own(ev, v->sp[2])};
-    ms_refmodel_state_init(&s->ref[0], &b->ref, sp);
+    ms_refmodel_state_init(&scenario_of(ev, s)->ref[0], &b->ref, sp);
     memcpy(b->sp_last, sp, sizeof sp);
     b->started = 1;
     if (s->plugin && ms_controller_plugin_start(s->plugin, plugin_state(b), &in, &err) != MS_OK)
@@ -160,7 +168,7 @@ static int control_action(ms_eval *ev, void *user) {
   if (ms_get_own(ev, v->sp_wait) != 0 && mode == MS_CONTROL_STATION_KEEPING) {
     /* a MOB's follower: its Platform's set point moves with the leader at every step and
      * is the reference itself (a reference model would only add lag to the tracking) */
-    ms_refmodel_state_init(&s->ref[0], &b->ref, sp);
+    ms_refmodel_state_init(&scenario_of(ev, s)->ref[0], &b->ref, sp);
     memcpy(b->sp_last, sp, sizeof b->sp_last);
     b->ref_index = 0;
   }
@@ -208,6 +216,7 @@ ms_status dp_build_controller(ms_dp_system *s, ms_error *err) {
   dp_controller_vars *v = &s->vc;
   v->devctl = ms_type_add_var(t, "devctl", MS_VAR_LINK, MS_ROLE_STATE, 0);
   v->module = ms_type_add_var(t, "module", MS_VAR_LINK, MS_ROLE_STATE, 0);
+  v->scenario = ms_type_add_var(t, "scenario", MS_VAR_LINK, MS_ROLE_STATE, 0);
   v->t_ctl = dp_add_var(t, "t_control", MS_ROLE_STATE, 0, "s", -1);
   static const char *const sp[3] = {"x_sp", "y_sp", "psi_sp"};
   static const char *const tau[3] = {"X_cmd", "Y_cmd", "N_cmd"};

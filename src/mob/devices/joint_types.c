@@ -80,7 +80,7 @@ static int rel_guard(ms_eval *ev, void *user) {
   double t = ms_time(ev);
   if (ms_get_own(ev, s->vr.t_tick) == t) return 0;
   ms_cid sc = ms_get_link(ev, ms_self(ev), s->vr.scenario); /* its commands go first */
-  if (dp_device_command_due(dps, (int)ms_get(ev, sc, dps->vsc.next), t)) return 0;
+  if (dp_device_command_due(dp_prog_of(ev, sc), (int)ms_get(ev, sc, dps->vsc.next), t)) return 0;
   return modules_sampled(ev, s, s->vr.ahead, s->vr.astern);
 }
 

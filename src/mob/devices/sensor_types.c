@@ -63,7 +63,7 @@ static int tick_guard(ms_eval *ev, void *user) {
    * so that the failures of this instant apply to this instant's samples */
   ms_cid sc = ms_get_link(ev, ms_self(ev), v->scenario);
   if (!ms_cid_is_nil(sc)) {
-    if (dp_device_command_due(s, (int)ms_get(ev, sc, s->vsc.next), t)) return 0;
+    if (dp_device_command_due(dp_prog_of(ev, sc), (int)ms_get(ev, sc, s->vsc.next), t)) return 0;
   }
   ms_cid mod = ms_get_link(ev, ms_self(ev), v->module);
   return ms_get(ev, mod, ms_mob_system_vars(s->mob)->t_sample) == t;

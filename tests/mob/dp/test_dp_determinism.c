@@ -123,7 +123,7 @@ static void plugin_same_bits(void **state) {
  * the physics, a device, the observer, the allocation or the controller changes, or the
  * shipped files do: when such a change is meant, run t_mob_dp_dp_determinism, check
  * the change is the intended one, and copy the hash it prints ("run hash") here. */
-#define COMMITTED_HASH 0x50dbdb717991bd49ull
+#define COMMITTED_HASH 0x45d14e899aaeb1e3ull
 
 static void same_seed_same_hash(void **state) {
   (void)state;

@@ -140,7 +140,7 @@ static void mid_approach(void **state) {
  * tests/mob/dp/test_dp_determinism.c changes with most of these): when such a change is
  * meant, run t_mob_mob_snapshot, check the change is the intended one, and copy the hash
  * it prints ("MOB run hash") here. */
-#define COMMITTED_MOB_HASH 0x4414a2d5b9822d8dull
+#define COMMITTED_MOB_HASH 0x3c9858893c4db5caull
 
 static uint64_t hashed_run(uint64_t seed, uint64_t *outputs) {
   mb_rig *r = mb_rig_read(TEST_ENV);
