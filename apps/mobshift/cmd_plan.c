@@ -2,12 +2,16 @@
  * mobshift plan status: summarise a store; mobshift export: a recorded case's series.
  *
  * The pool: the parent reads the plan and every file it names (ms_eval_runner), opens
- * the store as its only writer, then forks N workers. Each worker reads a case index
- * from its command pipe, runs the case (ms_eval_case_run) and writes the result back
- * on its result pipe; the parent stores it in one transaction and hands the worker the
- * next case. A worker that dies (a plug-in's segfault: its crash handler first sends
+ * the store as its only writer, groups the cases to run (ms_eval_share_groups: those
+ * of one design, variant and seed whose scenarios start alike share a prefix), then
+ * forks N workers. Each worker reads a group (a count and case indices) from its
+ * command pipe, runs it (ms_eval_case_run for one case, ms_eval_group_run for several:
+ * the prefix once, branches from a snapshot) and writes one result per case back on
+ * its result pipe; the parent stores each in one transaction (a group's cases also in
+ * the table shared) and hands the worker the next group when its last result is in. A worker that dies (a plug-in's segfault: its crash handler first sends
  * the reason) or passes the case's wall-clock limit (SIGKILL) fails that case alone,
- * with the reason stored, and is replaced by a fresh fork. Workers die with the parent
+ * with the reason stored (a group's cases not yet received with it; a group's limit is
+ * the sum of its cases'), and is replaced by a fresh fork. Workers die with the parent
  * (PR_SET_PDEATHSIG), so kill -9 of the runner leaves no orphan; the store keeps every
  * case finished before it, and the next run puts the ones in flight back to pending. */
 #include <errno.h>
@@ -250,6 +254,48 @@ void plan_case_message(ms_eval_runner *runner, const ms_eval_plan *plan, int idx
   h->n_metrics = res->n_metrics, h->n_samples = res->n_samples;
 }
 
+static int send_result(int fd, const msg_head *h, const ms_eval_result *res) {
+  return write_full(fd, h, sizeof *h) &&
+         write_full(fd, res->metrics, sizeof res->metrics[0] * (size_t)res->n_metrics) &&
+         (!res->n_samples ||
+          write_full(fd, res->samples, sizeof res->samples[0] * (size_t)res->n_samples));
+}
+
+/* A group of cases sharing a prefix (ms_eval_group_run): one result message per case,
+ * in the order given; each case's wall and CPU time is the group's over its cases. */
+static int run_group(ms_eval_runner *runner, const ms_eval_plan *plan, const int32_t *idx,
+                     int n, int fd) {
+  const ms_eval_case *cs[MS_EVAL_MAX_GROUP];
+  static ms_eval_result outs[MS_EVAL_MAX_GROUP];
+  static int inited;
+  ms_status st[MS_EVAL_MAX_GROUP];
+  ms_error errs[MS_EVAL_MAX_GROUP], err;
+  if (!inited)
+    for (int i = 0; i < MS_EVAL_MAX_GROUP; i++) ms_eval_result_init(&outs[i]);
+  inited = 1;
+  for (int i = 0; i < n; i++) cs[i] = ms_eval_plan_case(plan, idx[i]), ms_error_clear(&errs[i]);
+  double w0 = now_mono(), c0 = now_cpu();
+  ms_error_clear(&err);
+  ms_eval_group_run(runner, cs, n, outs, st, errs, &err);
+  double wall = (now_mono() - w0) / n, cpu = (now_cpu() - c0) / n;
+  int ok = 1;
+  for (int i = 0; i < n && ok; i++) {
+    msg_head h;
+    ms_eval_result *res = &outs[i];
+    memset(&h, 0, sizeof h);
+    h.magic = MSG_MAGIC, h.kind = 1, h.case_index = idx[i];
+    h.status = st[i], h.wall = wall, h.cpu = cpu;
+    if (st[i] != MS_OK) {
+      snprintf(h.reason, sizeof h.reason, "%.511s", errs[i].message);
+      res->n_metrics = 0, res->n_samples = 0;
+    }
+    h.sim_time = res->sim_time, h.steps = res->steps;
+    h.n_metrics = res->n_metrics, h.n_samples = res->n_samples;
+    ok = send_result(fd, &h, res);
+  }
+  return ok;
+}
+
 /* The worker's loop: never returns. */
 static void worker_main(ms_eval_runner *runner, const ms_eval_plan *plan, int cmd_fd,
                         int res_fd) {
@@ -271,17 +317,19 @@ static void worker_main(ms_eval_runner *runner, const ms_eval_plan *plan, int cm
   if (!res) _exit(3);
   ms_eval_result_init(res);
   for (;;) {
-    int32_t idx;
-    if (read_full(cmd_fd, &idx, sizeof idx) != 1 || idx < 0) _exit(0);
-    if (!ms_eval_plan_case(plan, idx)) _exit(4);
-    worker_case = idx;
-    msg_head h;
-    plan_case_message(runner, plan, idx, res, &h);
-    if (!write_full(res_fd, &h, sizeof h) ||
-        !write_full(res_fd, res->metrics, sizeof res->metrics[0] * (size_t)res->n_metrics) ||
-        (res->n_samples &&
-         !write_full(res_fd, res->samples, sizeof res->samples[0] * (size_t)res->n_samples)))
+    int32_t n, idx[MS_EVAL_MAX_GROUP];
+    if (read_full(cmd_fd, &n, sizeof n) != 1 || n < 1 || n > MS_EVAL_MAX_GROUP) _exit(0);
+    if (read_full(cmd_fd, idx, sizeof idx[0] * (size_t)n) != 1) _exit(0);
+    for (int i = 0; i < n; i++)
+      if (!ms_eval_plan_case(plan, idx[i])) _exit(4);
+    worker_case = idx[0];
+    if (n == 1) {
+      msg_head h;
+      plan_case_message(runner, plan, idx[0], res, &h);
+      if (!send_result(res_fd, &h, res)) _exit(5);
+    } else if (!run_group(runner, plan, idx, n, res_fd)) {
       _exit(5);
+    }
     worker_case = -1;
   }
 }
@@ -291,7 +339,8 @@ static void worker_main(ms_eval_runner *runner, const ms_eval_plan *plan, int cm
 typedef struct worker {
   pid_t pid; /* 0: none */
   int cmd_fd, res_fd;
-  int busy;        /* the case index it runs, -1 idle */
+  int busy;        /* the case index it runs (of its group: the next result's), -1 idle */
+  int group[MS_EVAL_MAX_GROUP], n_group, n_recv; /* the group it runs, results received */
   double started;  /* [s], monotonic */
   char crash[512]; /* the crash notice it sent, if any */
 } worker;
@@ -305,6 +354,9 @@ struct pool {
   double limit; /* [s]; 0 none */
   int *todo;
   int n_todo, next;
+  int *gstart;   /* the fork pool's groups: todo[gstart[g] .. gstart[g + 1]) */
+  int n_groups, gnext;
+  long shared;   /* cases run in a group of several */
   long done, failed, total_to_run;
   double t0, last_progress;
   int quiet, tty;
@@ -432,18 +484,77 @@ int plan_pool_store(pool *p, int idx, const msg_head *h, ms_eval_result *res) {
 
 ms_eval_result *plan_pool_result(pool *p) { return &p->res; }
 
-/* Hands worker k the next case; 1 if it got one. -1 on a store or pipe error. */
+/* The fork pool's groups of the cases to run (ms_eval_share_groups: the cases of one
+ * design, variant and seed whose scenarios start alike share their prefix), in the
+ * order of their first case; todo reordered group by group. 0 with a message. */
+static int pool_groups(pool *p) {
+  int n = p->n_todo;
+  const ms_eval_case **cs = malloc(sizeof *cs * (size_t)(n ? n : 1));
+  int *group = malloc(sizeof *group * (size_t)(n ? n : 1));
+  int *order = malloc(sizeof *order * (size_t)(n ? n : 1));
+  p->gstart = malloc(sizeof *p->gstart * (size_t)(n + 1));
+  ms_error err;
+  int ng = 0, ok = cs && group && order && p->gstart;
+  for (int i = 0; ok && i < n; i++) cs[i] = ms_eval_plan_case(p->plan, p->todo[i]);
+  if (ok && n > 0 && ms_eval_share_groups(p->runner, cs, n, group, &ng, &err) != MS_OK) {
+    fprintf(stderr, "mobshift plan: %s\n", err.message);
+    ok = 0;
+  } else if (!ok) {
+    fprintf(stderr, "mobshift plan: out of memory\n");
+  }
+  if (ok) { /* a counting sort by group keeps the id order within each */
+    for (int g = 0; g <= ng; g++) p->gstart[g] = 0;
+    for (int i = 0; i < n; i++) p->gstart[group[i] + 1]++;
+    for (int g = 0; g < ng; g++) p->gstart[g + 1] += p->gstart[g];
+    int *at = calloc((size_t)(ng ? ng : 1), sizeof *at);
+    if (!at) ok = 0;
+    for (int i = 0; ok && i < n; i++) order[p->gstart[group[i]] + at[group[i]]++] = p->todo[i];
+    free(at);
+    if (ok) memcpy(p->todo, order, sizeof *order * (size_t)n);
+    p->n_groups = ng, p->gnext = 0;
+  }
+  free(cs), free(group), free(order);
+  return ok;
+}
+
+/* Hands worker k the next group of cases (marked running); 1 if it got one, -1 on a
+ * store error. */
 static int dispatch(pool *p, int k) {
   worker *w = &p->w[k];
-  int idx = plan_pool_next(p, k + 1);
-  if (idx == -1) return 0;
-  if (idx < 0) return -1;
-  int32_t i32 = idx;
-  w->busy = idx, w->started = now_mono(), w->crash[0] = '\0';
-  if (!write_full(w->cmd_fd, &i32, sizeof i32)) {
-    /* the worker is gone already: its death is read on its result pipe */
-    return 1;
+  if (p->gnext >= p->n_groups) return 0;
+  int g = p->gnext++, n = p->gstart[g + 1] - p->gstart[g];
+  int32_t msg[1 + MS_EVAL_MAX_GROUP];
+  msg[0] = n;
+  ms_error err;
+  for (int i = 0; i < n; i++) {
+    int idx = w->group[i] = msg[1 + i] = p->todo[p->gstart[g] + i];
+    if (ms_eval_store_mark_running(p->store, ms_eval_plan_case(p->plan, idx)->id, k + 1, &err) !=
+        MS_OK)
+      return fprintf(stderr, "mobshift plan: %s\n", err.message), -1;
   }
+  w->n_group = n, w->n_recv = 0;
+  w->busy = w->group[0], w->started = now_mono(), w->crash[0] = '\0';
+  /* a worker gone already: its death is read on its result pipe */
+  (void)write_full(w->cmd_fd, msg, sizeof msg[0] * (size_t)(1 + n));
+  return 1;
+}
+
+/* The table `shared` for a case of a group of several (ms_eval_group_prefix). */
+static int store_shared(pool *p, const worker *w, int idx) {
+  if (w->n_group < 2) return 1;
+  const ms_eval_case *cs[MS_EVAL_MAX_GROUP];
+  const char *gid = NULL;
+  int self = 0;
+  for (int i = 0; i < w->n_group; i++) {
+    cs[i] = ms_eval_plan_case(p->plan, w->group[i]);
+    if (!gid || strcmp(cs[i]->id, gid) < 0) gid = cs[i]->id;
+    if (w->group[i] == idx) self = i;
+  }
+  ms_error err;
+  double prefix = ms_eval_group_prefix(p->runner, cs, w->n_group, self);
+  if (ms_eval_store_put_shared(p->store, cs[self]->id, gid, prefix, w->n_group, &err) != MS_OK)
+    return fprintf(stderr, "mobshift plan: %s\n", err.message), 0;
+  p->shared++;
   return 1;
 }
 
@@ -475,8 +586,11 @@ static int receive(pool *p, int k) {
       if (ok) {
         res->n_samples = (long)h.n_samples;
         int idx = w->busy;
-        w->busy = -1;
-        return plan_pool_store(p, idx, &h, res) ? 1 : -1;
+        w->busy = ++w->n_recv < w->n_group ? w->group[w->n_recv] : -1;
+        if (!store_shared(p, w, idx)) return -1;
+        if (!plan_pool_store(p, idx, &h, res)) return -1;
+        if (w->busy < 0) return 1;
+        continue; /* the group's next result */
       }
     }
     break; /* end of file, or a message cut short: the worker died */
@@ -490,7 +604,11 @@ static int receive(pool *p, int k) {
     snprintf(reason, sizeof reason, "%s; %s", w->crash, how);
   else
     snprintf(reason, sizeof reason, "%s", how);
-  return fail_case(p, idx, reason, wall) ? 0 : -1;
+  /* the group's cases not received fail with it */
+  for (int i = w->n_recv; i < w->n_group; i++)
+    if (!fail_case(p, w->group[i], reason, wall)) return -1;
+  w->busy = -1, w->n_group = 0;
+  return 0;
 }
 
 /* The pool's loop until every case is finished or a signal or an error stops it.
@@ -510,14 +628,15 @@ static int pool_run(pool *p) {
       worker *w = &p->w[k];
       if (w->pid <= 0 || w->busy < 0) continue;
       if (p->limit > 0) {
-        double left = w->started + p->limit - t;
-        if (left <= 0) { /* past its limit: killed, the case fails */
-          int idx = w->busy;
+        double left = w->started + p->limit * w->n_group - t; /* a group: the sum */
+        if (left <= 0) { /* past its limit: killed, the case (its group's rest) fails */
           char reason[160];
           reap(p, k, 1, NULL, 0);
           snprintf(reason, sizeof reason, "passed its wall-clock limit of %g s (killed)",
                    p->limit);
-          if (!fail_case(p, idx, reason, t - w->started)) return 1;
+          for (int i = w->n_recv; i < w->n_group; i++)
+            if (!fail_case(p, w->group[i], reason, t - w->started)) return 1;
+          w->busy = -1, w->n_group = 0;
           continue;
         }
         if (left < wait) wait = left;
@@ -533,13 +652,13 @@ static int pool_run(pool *p) {
         busy++;
         continue;
       }
-      if (p->next >= p->n_todo) continue;
+      if (p->gnext >= p->n_groups) continue;
       if (w->pid <= 0 && !spawn(p, k)) return 1;
       int d = dispatch(p, k);
       if (d < 0) return 1;
       if (d > 0) busy++;
     }
-    if (busy == 0 && p->next >= p->n_todo) return 0;
+    if (busy == 0 && p->gnext >= p->n_groups) return 0;
     if (nf == 0) continue;
     int r = poll(fds, (nfds_t)nf, (int)ceil(wait * 1000));
     if (r < 0 && errno != EINTR)
@@ -735,6 +854,8 @@ static int run_plan(const plan_opts *o) {
   p->n = (int)(o->workers < p->n_todo ? o->workers : p->n_todo);
   if (mpi_rank == 0) p->n = 0; /* no forks: the ranks are the workers */
   p->total_to_run = p->n_todo;
+  if (!pool_groups(p)) goto done;
+  if (p->n > p->n_groups && mpi_rank != 0) p->n = p->n_groups;
   p->quiet = o->quiet, p->tty = isatty(STDERR_FILENO);
   ms_eval_result_init(&p->res);
   char shard[48] = "";
@@ -786,6 +907,7 @@ done:
     ms_eval_result_free(&p->res);
     ms_eval_store_close(p->store);
     free(p->todo);
+    free(p->gstart);
     free(p);
   }
   free(x.order);
@@ -881,6 +1003,9 @@ static int status_cmd(int argc, char **argv) {
       if (c.criteria_checked > 0)
         printf("criteria met by %ld of %ld done cases\n", c.criteria_met, c.criteria_checked);
       printf("wall time %.3f s, CPU time %.3f s over the finished cases\n", c.wall, c.cpu);
+      if (c.shared > 0)
+        printf("%ld cases shared a prefix with another case of their group (%.0f s simulated "
+               "once for several)\n", c.shared, c.shared_s);
       if (cases && ms_eval_store_cases(s, print_row, NULL, &err) != MS_OK) {
         fprintf(stderr, "mobshift plan: %s\n", err.message);
         rc = 1;

@@ -196,7 +196,8 @@ typedef struct ms_eval_case {
   int replicate;                 /* 0 .. replications - 1 */
   int env_case;                  /* the environment's explicit case, -1: a grid variant */
   int rows[MS_EVAL_MAX_AXES];    /* grid variant: the row of each axis */
-  uint64_t seed;                 /* ms_seed_derive(plan seed, content hash, replicate, 0) */
+  uint64_t seed;                 /* ms_seed_derive(plan seed, hash of design, environment
+                                    variant and dt, replicate, 0): not of the scenario */
   int record;                    /* keeps a decimated series */
   double duration;               /* simulated [s] */
 } ms_eval_case;
@@ -330,15 +331,17 @@ ms_status ms_eval_case_run(ms_eval_runner *r, const ms_eval_case *c, ms_eval_res
 
 #define MS_EVAL_MAX_GROUP 64 /* cases sharing one world */
 
-/* Shared phases (src/eval/share.c, docs/eval.md). Two cases share their world when
- * everything the world is built from is equal: design, environment and variant (so its
- * overrides), seed, and the scenario's content (commands, ramp, set point, initial mode;
- * not its name or file). The kernel compiles a scenario into the world's model and a
- * snapshot restores only into a world of the same model, so cases of one group differ
- * in their duration and in what they record: the group's world runs once to the longest
- * case's end and each case takes the outputs up to its own end - the same bits as its
- * run from the start. Whether a plan has such cases is the seed rule's to say (the seed
- * must not depend on what differs after the branch time). */
+/* Shared phases (src/eval/share.c, docs/eval.md). Two cases share their world up to a
+ * time when what the world is built from is equal - design, environment and variant (so
+ * its overrides), seed - and their scenarios agree up to that time
+ * (ms_dp_scenario_common: the same start, the same commands before it). A group runs the
+ * common prefix once, snapshots the world at the last step before its scenarios part,
+ * and continues each scenario's members from the snapshot with the world switched to
+ * their scenario (ms_dp_system_set_scenario); members of one scenario differ in
+ * duration and recording only and take the outputs up to their own end. Each case gets
+ * the same bits as its run from the start. A MOB design's cases group only with the same
+ * scenario. The plan's seed rule leaves the scenario and duration out of the seed, so
+ * the scenarios of one (design, variant, replicate) group. */
 int ms_eval_cases_shareable(const ms_eval_runner *r, const ms_eval_case *a,
                             const ms_eval_case *b);
 /* Groups the cases cases[0..n-1] (of the runner's plan, or copies of them): group[i]
@@ -354,8 +357,14 @@ ms_status ms_eval_group_run(ms_eval_runner *r, const ms_eval_case *const *cases,
                             ms_eval_result *outs, ms_status *status, ms_error *errs,
                             ms_error *err);
 /* The simulated time case i of a group shares with another case of it [s]: its
- * duration or the longest other's, whichever is shorter (0 alone). */
+ * duration or the longest other's, whichever is shorter (0 alone); durations only (one
+ * scenario: ms_eval_group_prefix for groups of several). */
 double ms_eval_share_prefix(const ms_eval_case *const *cases, int n, int i);
+/* The same for a group of several scenarios: another scenario's case shares up to the
+ * group's branch step (the last step before the first command in which their scenarios
+ * differ) [s]. */
+double ms_eval_group_prefix(const ms_eval_runner *r, const ms_eval_case *const *cases, int n,
+                            int i);
 
 /* ------------------------------------------------------------------- store -- */
 
@@ -406,6 +415,12 @@ typedef struct ms_eval_outcome {
 ms_status ms_eval_store_finish(ms_eval_store *s, const char *id, const ms_eval_outcome *o,
                                const ms_eval_result *result, ms_error *err);
 
+/* Records that case id ran in the group group_id (the id of the group's first case in
+ * id order) of n_cases cases, sharing its first prefix seconds of simulated time with
+ * another (ms_eval_group_prefix) (table shared; replaces an earlier row). */
+ms_status ms_eval_store_put_shared(ms_eval_store *s, const char *id, const char *group_id,
+                                   double prefix, int n_cases, ms_error *err);
+
 typedef struct ms_eval_store_counts {
   char plan[MS_EVAL_NAME_SIZE];
   long n[MS_EVAL_CASE_STATUS_COUNT]; /* cases per status */
@@ -414,6 +429,8 @@ typedef struct ms_eval_store_counts {
   double cpu;                        /* [s] */
   long criteria_met;                 /* done cases with criteria_met = 1 */
   long criteria_checked;             /* done cases with a criteria_met metric */
+  long shared;                       /* cases that shared a prefix with another (table shared) */
+  double shared_s;                   /* the simulated time they shared, summed [s] */
 } ms_eval_store_counts;
 
 ms_status ms_eval_store_counts_get(ms_eval_store *s, ms_eval_store_counts *c, ms_error *err);

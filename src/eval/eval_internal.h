@@ -26,5 +26,9 @@ ms_status eval_group_run(ms_eval_runner *r, const ms_eval_case *const *cases, in
 /* The runner's plan and scenario i (runner.c). */
 const ms_eval_plan *eval_runner_plan(const ms_eval_runner *r);
 const ms_scenario_def *eval_runner_scenario(const ms_eval_runner *r, int i);
+/* share.c: 1 when the two cases' scenarios are the same in every command (and header);
+ * the time the group's scenarios part [s]: INFINITY when they are all the same. */
+int eval_same_scenario(const ms_eval_runner *r, const ms_eval_case *a, const ms_eval_case *b);
+double eval_share_time(const ms_eval_runner *r, const ms_eval_case *const *cases, int n);
 
 #endif

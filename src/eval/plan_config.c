@@ -7,7 +7,9 @@
  * content - the design's name and overrides, the scenario's name and duration, the
  * environment's name and the variant's values sorted by key, dt, warm-up, replicate -
  * so the same plan gives the same ids, and adding, removing or reordering other
- * entries changes none of them. */
+ * entries changes none of them. Its seed derives from (plan seed, design, environment
+ * variant, dt, replicate) only (case_stream_hash): the scenarios and durations of one
+ * design, variant and replicate share their random streams. */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -683,7 +685,7 @@ static uint64_t hash_params(uint64_t h, ms_eval_param *ps, int n) {
   return h;
 }
 
-/* The hash of a case's content without its replicate: the case part of its seed. */
+/* The hash of a case's content without its replicate: the case part of its id. */
 static uint64_t case_content_hash(const ms_eval_plan *p, const ms_eval_case *c) {
   const ms_eval_plan_def *d = &p->def;
   const ms_eval_design_def *de = &d->designs[c->design];
@@ -703,6 +705,29 @@ static uint64_t case_content_hash(const ms_eval_plan *p, const ms_eval_case *c) 
   return hash_str(h, num);
 }
 
+/* The hash of what a case's world is built from, its random streams' part of the seed:
+ * the design (name, overrides), the environment and its variant (name, explicit case,
+ * override values) and dt - not the scenario nor the duration, so the scenarios of one
+ * (design, variant, replicate) draw the same streams (common random numbers) and share
+ * a prefix up to their first different command. */
+static uint64_t case_stream_hash(const ms_eval_plan *p, const ms_eval_case *c) {
+  const ms_eval_plan_def *d = &p->def;
+  const ms_eval_design_def *de = &d->designs[c->design];
+  ms_eval_param ps[MS_EVAL_MAX_CASE_OVERRIDES];
+  char num[48];
+  uint64_t h = hash_str(MS_HASH_INIT, "mobshift streams 1");
+  h = hash_str(hash_str(h, "design"), de->name);
+  memcpy(ps, de->overrides, sizeof(ms_eval_param) * (size_t)de->n_overrides);
+  h = hash_params(h, ps, de->n_overrides);
+  h = hash_str(hash_str(h, "environment"), d->environments[c->environment].name);
+  h = hash_str(hash_str(h, "variant"),
+               c->env_case >= 0 ? d->environments[c->environment].cases[c->env_case].name : "");
+  int n = ms_eval_case_params(p, c, ps);
+  h = hash_params(h, ps, n);
+  snprintf(num, sizeof num, "%.17g", d->dt);
+  return hash_str(h, num);
+}
+
 /* The splitmix64 finaliser (Steele, Lea and Flood 2014; constants from Vigna's
  * splitmix64.c): FNV-1a's last bytes reach few high bits, so ids of replicates would
  * share their first digits; mixed, every bit depends on every byte. */
@@ -714,7 +739,7 @@ static uint64_t mix64(uint64_t z) {
 
 static ms_status add_case(ms_eval_plan *p, const ms_eval_case *proto, int cap, ms_error *err) {
   const ms_eval_plan_def *d = &p->def;
-  uint64_t content = case_content_hash(p, proto);
+  uint64_t content = case_content_hash(p, proto), streams = case_stream_hash(p, proto);
   for (int r = 0; r < d->replications; r++) {
     if (p->n_cases >= cap)
       return ms_error_set(err, MS_ERR_LIMIT, "%s: the plan has more than %d cases", d->source,
@@ -726,7 +751,7 @@ static ms_status add_case(ms_eval_plan *p, const ms_eval_case *proto, int cap, m
     snprintf(rep, sizeof rep, "replicate %d", r);
     uint64_t id = mix64(hash_str(content, rep));
     snprintf(c->id, sizeof c->id, "%016llx", (unsigned long long)id);
-    c->seed = ms_seed_derive((uint64_t)d->seed, content, (uint64_t)r, 0);
+    c->seed = ms_seed_derive((uint64_t)d->seed, streams, (uint64_t)r, 0);
   }
   return MS_OK;
 }

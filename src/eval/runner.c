@@ -605,19 +605,19 @@ static ms_status apply_criteria(const ms_eval_criteria_def *cr, ms_eval_result *
   return MS_OK;
 }
 
-/* Steps the world to the longest member's end; each member takes the outputs up to its
- * own end. A failure at step k fails the members not finished by then (failed = 1). */
+/* Steps the world through steps k0 .. k1 (k0 = 0: from the world as set up; else the world
+ * is at step k0 - 1); the members marked in active take the outputs up to their own
+ * end. A failure at step k fails the active members not finished by then (failed = 1). */
 static ms_status step_loop(ms_eval_runner *r, case_run *c, const ms_dp_handles *dh,
-                           const ms_mb_handles *mh, ms_error *err) {
+                           const ms_mb_handles *mh, long k0, long k1, const int *active,
+                           ms_error *err) {
   const ms_eval_plan_def *p = &r->plan->def;
-  long every = (long)floor(p->record_every / p->dt + 0.5), n_max = 0;
+  long every = (long)floor(p->record_every / p->dt + 0.5);
   if (every < 1) every = 1;
-  for (int i = 0; i < c->n_mem; i++)
-    n_max = c->mem[i].n_steps > n_max ? c->mem[i].n_steps : n_max;
   ms_dp_output o1;
   ms_status st = MS_OK;
-  long k = 0;
-  for (; k <= n_max; k++) {
+  long k = k0;
+  for (; k <= k1; k++) {
     if (k > 0 && ms_world_step(c->w) != MS_OK) {
       st = ms_error_set(err, MS_ERR_RUNTIME, "at t=%.1f s: %s", ms_world_time(c->w),
                         ms_world_error(c->w));
@@ -632,7 +632,7 @@ static ms_status step_loop(ms_eval_runner *r, case_run *c, const ms_dp_handles *
     }
     for (int i = 0; i < c->n_mem; i++) {
       case_member *mb = &c->mem[i];
-      if (k > mb->n_steps) continue;
+      if (!active[i] || k > mb->n_steps) continue;
       if (c->mb_sys) ms_eval_mob_stats_add(&mb->mstats, c->mo, t);
       for (int m = 0; m < c->n_modules; m++) {
         if (c->mb_sys) o = &c->mo->module[m];
@@ -656,12 +656,82 @@ static ms_status step_loop(ms_eval_runner *r, case_run *c, const ms_dp_handles *
       break;
     }
   }
-  for (int i = 0; st != MS_OK && i < c->n_mem; i++) c->mem[i].failed = c->mem[i].n_steps >= k;
+  for (int i = 0; st != MS_OK && i < c->n_mem; i++)
+    if (active[i] && c->mem[i].n_steps >= k) c->mem[i].failed = 1;
   return st;
 }
 
+/* The last step before the group's scenarios part (eval_share_time) [steps]: the world
+ * there has taken only the commands they have in common. */
+static long branch_step(const ms_eval_runner *r, const ms_eval_case *const *cases, int n) {
+  double T = eval_share_time(r, cases, n), dt = r->plan->def.dt;
+  if (!isfinite(T)) return -1;
+  long k = (long)ceil(T / dt) - 1;
+  while (k >= 0 && (double)k * dt >= T) k--;
+  while ((double)(k + 1) * dt < T) k++;
+  return k;
+}
+
+/* Runs the members: one world to the longest end when they have one scenario; else the
+ * common prefix once, a snapshot, and each scenario's members from it (the world
+ * restored and switched to that scenario). */
+static ms_status run_members(ms_eval_runner *r, case_run *c, const ms_dp_handles *dh,
+                             const ms_mb_handles *mh, ms_error *err) {
+  const ms_eval_case *cases[MS_EVAL_MAX_GROUP];
+  int active[MS_EVAL_MAX_GROUP], branch[MS_EVAL_MAX_GROUP], n = c->n_mem;
+  long n_max = 0;
+  for (int i = 0; i < n; i++) {
+    cases[i] = c->mem[i].cs, active[i] = 1;
+    n_max = c->mem[i].n_steps > n_max ? c->mem[i].n_steps : n_max;
+  }
+  long kb = c->dp_sys ? branch_step(r, cases, n) : -1;
+  if (kb < 0 || kb >= n_max) return step_loop(r, c, dh, mh, 0, n_max, active, err);
+  /* the members' scenarios: branch[i] = the first member of i's scenario */
+  for (int i = 0; i < n; i++) {
+    branch[i] = i;
+    for (int j = 0; j < i && branch[i] == i; j++)
+      if (eval_same_scenario(r, cases[i], cases[j])) branch[i] = branch[j];
+  }
+  ms_status st = step_loop(r, c, dh, mh, 0, kb, active, err);
+  if (st != MS_OK) return st;
+  ms_snapshot *snap = ms_world_snapshot(c->w, err);
+  if (!snap) {
+    for (int i = 0; i < n; i++) c->mem[i].failed = c->mem[i].n_steps > kb;
+    return err->status;
+  }
+  ms_status worst = MS_OK;
+  for (int b = 0; b < n; b++) {
+    if (branch[b] != b) continue;
+    long end = 0;
+    for (int i = 0; i < n; i++) {
+      active[i] = branch[i] == b && c->mem[i].n_steps > kb;
+      if (active[i] && c->mem[i].n_steps > end) end = c->mem[i].n_steps;
+    }
+    if (end <= kb) continue;
+    ms_dp_scenario *sc = NULL;
+    ms_error e;
+    ms_error_clear(&e);
+    const ms_scenario_def *def = eval_runner_scenario(r, cases[b]->scenario);
+    st = ms_world_restore(c->w, snap, &e);
+    if (st == MS_OK) st = ms_dp_scenario_compile(c->dp_sys, def, &sc, &e);
+    if (st == MS_OK) st = ms_dp_system_set_scenario(c->dp_sys, c->w, dh, sc, &e);
+    if (st == MS_OK) st = step_loop(r, c, dh, mh, kb + 1, end, active, &e);
+    else
+      for (int i = 0; i < n; i++)
+        if (active[i]) c->mem[i].failed = 1;
+    ms_dp_scenario_free(sc);
+    if (st != MS_OK && worst == MS_OK) {
+      worst = st;
+      ms_error_set(err, st, "%s", e.message);
+    }
+  }
+  ms_snapshot_free(snap);
+  return worst;
+}
+
 /* The group's world (made from its first case: the members have the same design,
- * environment variant, seed and scenario) and every member's statistics. */
+ * environment variant and seed, and scenarios alike up to the branch time) and every
+ * member's statistics. */
 static ms_status group_setup(ms_eval_runner *r, case_run *c, ms_dp_handles *dh,
                              ms_mb_handles *mh, ms_error *e, ms_error *err) {
   const ms_eval_plan_def *p = &r->plan->def;
@@ -773,7 +843,7 @@ ms_status eval_group_run(ms_eval_runner *r, const ms_eval_case *const *cases, in
   ms_status st = group_setup(r, &c, &dh, &mh, &e, &e);
   if (st == MS_OK) {
     for (int i = 0; i < n; i++) mem[i].failed = 0;
-    st = step_loop(r, &c, &dh, &mh, &e);
+    st = run_members(r, &c, &dh, &mh, &e);
   }
   ms_status worst = MS_OK;
   for (int i = 0; i < n; i++) {

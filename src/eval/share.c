@@ -1,50 +1,51 @@
-/* Shared phases: cases whose world is built from the same things run in one world.
+/* Shared phases: cases whose worlds agree up to a time run that prefix once.
  *
  * What a DP world is built from: the design (module, DP system with its overrides), the
  * environment with the case's variant, the seed (the world's PRNG and, low 31 bits, the
- * environment's streams), the scenario (compiled into the model: each command is a
- * transition of the Scenario type, each move a reference model) and dt. Cases equal in
- * all of these have the same world step for step; they may still differ in duration and
- * in what they record. Such a group's world runs once, to its longest case's end, and
- * each case's statistics take the outputs up to its own end (eval_group_run, runner.c):
- * the statistics of a case see exactly the outputs its own run would, in the same order,
- * so its metrics are the same bits. Grouping is by a hash of the key, confirmed by the
- * full comparison, so 100 000 cases group in O(n log n). */
+ * environment's streams) and dt; the scenario's commands are data the world runs
+ * (ms_dp_scenario, dp.h). Cases equal in the former whose scenarios start alike (ramp,
+ * set point, mode, the set-point reference model) share their world up to the first
+ * command in which their scenarios differ (ms_dp_scenario_common; first differences are
+ * an ultrametric, so a group's members agree pairwise up to the group's branch time).
+ * A group runs that prefix once, is snapshotted at the last step before it, and each
+ * scenario's members continue from the snapshot with the world switched to their
+ * scenario; members of one scenario differ only in duration and what they record and
+ * take the outputs up to their own end (runner.c). A case's statistics see exactly the
+ * outputs its own run would, in the same order, so its metrics are the same bits. A
+ * MOB's world cannot switch scenarios: its groups hold one scenario. Grouping is by a
+ * hash of the key, confirmed by the full comparison, so 100 000 cases group in
+ * O(n log n). */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include <mobshift/base.h>
+#include <mobshift/dp.h>
 
 #include "eval/eval_internal.h"
 
-static int same_command(const ms_scen_command_def *a, const ms_scen_command_def *b) {
-  if (a->at != b->at || a->command != b->command || strcmp(a->target, b->target) ||
-      strcmp(a->module, b->module) || a->failure != b->failure || a->mode != b->mode ||
-      a->position[0] != b->position[0] || a->position[1] != b->position[1] ||
-      a->heading_deg != b->heading_deg || a->has_position != b->has_position ||
-      a->has_heading != b->has_heading || a->speed != b->speed ||
-      a->n_waypoints != b->n_waypoints || a->rate != b->rate ||
-      a->direction_deg != b->direction_deg || a->magnitude != b->magnitude ||
-      a->factor != b->factor || a->generator != b->generator)
-    return 0;
-  for (int k = 0; k < a->n_waypoints; k++)
-    if (a->waypoints[k].north != b->waypoints[k].north ||
-        a->waypoints[k].east != b->waypoints[k].east ||
-        a->waypoints[k].heading_deg != b->waypoints[k].heading_deg)
-      return 0;
-  return 1;
+static int is_mob(const ms_eval_runner *r, const ms_eval_case *c) {
+  return eval_runner_plan(r)->def.designs[c->design].kind == MS_EVAL_DESIGN_MOB;
 }
 
-/* Equal content: what the DP system compiles (not the name, file or positions). */
-static int same_scenario(const ms_scenario_def *a, const ms_scenario_def *b) {
-  if (a == b) return 1;
-  if (a->ramp != b->ramp || a->set_point[0] != b->set_point[0] ||
-      a->set_point[1] != b->set_point[1] || a->heading_deg != b->heading_deg ||
-      a->initial_mode != b->initial_mode || a->n_commands != b->n_commands)
-    return 0;
-  for (int k = 0; k < a->n_commands; k++)
-    if (!same_command(&a->commands[k], &b->commands[k])) return 0;
-  return 1;
+int eval_same_scenario(const ms_eval_runner *r, const ms_eval_case *a, const ms_eval_case *b) {
+  return isinf(ms_dp_scenario_common(eval_runner_scenario(r, a->scenario),
+                                     eval_runner_scenario(r, b->scenario)));
+}
+
+/* The time up to which two cases' scenarios run alike [s] (INFINITY: the same). */
+static double common_time(const ms_eval_runner *r, const ms_eval_case *a, const ms_eval_case *b) {
+  return ms_dp_scenario_common(eval_runner_scenario(r, a->scenario),
+                               eval_runner_scenario(r, b->scenario));
+}
+
+double eval_share_time(const ms_eval_runner *r, const ms_eval_case *const *cases, int n) {
+  double T = INFINITY;
+  for (int i = 1; i < n; i++) { /* first differences are an ultrametric: the first case's suffice */
+    double t = common_time(r, cases[0], cases[i]);
+    if (t < T) T = t;
+  }
+  return T;
 }
 
 int ms_eval_cases_shareable(const ms_eval_runner *r, const ms_eval_case *a,
@@ -56,22 +57,28 @@ int ms_eval_cases_shareable(const ms_eval_runner *r, const ms_eval_case *a,
   if (a->env_case < 0)
     for (int k = 0; k < p->environments[a->environment].n_axes; k++)
       if (a->rows[k] != b->rows[k]) return 0;
-  return same_scenario(eval_runner_scenario(r, a->scenario),
-                       eval_runner_scenario(r, b->scenario));
+  double t = common_time(r, a, b);
+  /* a MOB's world runs the scenario it was built with: the same scenario only */
+  return is_mob(r, a) ? isinf(t) : t > 0;
 }
 
-/* A hash of what shareable compares (equal cases, equal hashes). */
+/* A hash of what shareable compares (equal cases, equal hashes): for a module the
+ * scenario's start (ramp, set point, mode, its first command's time), for a MOB its
+ * commands' times. */
 static uint64_t share_hash(const ms_eval_runner *r, const ms_eval_case *c) {
   const ms_eval_plan_def *p = &eval_runner_plan(r)->def;
   const ms_scenario_def *s = eval_runner_scenario(r, c->scenario);
   int key[4 + MS_EVAL_MAX_AXES];
   memset(key, 0, sizeof key);
-  key[0] = c->design, key[1] = c->environment, key[2] = c->env_case, key[3] = s->n_commands;
+  key[0] = c->design, key[1] = c->environment, key[2] = c->env_case;
+  key[3] = is_mob(r, c) ? s->n_commands : s->initial_mode;
   if (c->env_case < 0)
     for (int k = 0; k < p->environments[c->environment].n_axes; k++) key[4 + k] = c->rows[k];
   uint64_t h = ms_hash_bytes(MS_HASH_INIT, key, sizeof key);
   h = ms_hash_bytes(h, &c->seed, sizeof c->seed);
-  for (int k = 0; k < s->n_commands; k++)
+  h = ms_hash_bytes(h, s->set_point, sizeof s->set_point);
+  h = ms_hash_bytes(h, &s->heading_deg, sizeof s->heading_deg);
+  for (int k = 0; is_mob(r, c) && k < s->n_commands; k++)
     h = ms_hash_bytes(h, &s->commands[k].at, sizeof(double));
   return ms_hash_bytes(h, &s->ramp, sizeof s->ramp);
 }
@@ -152,13 +159,32 @@ ms_status ms_eval_group_run(ms_eval_runner *r, const ms_eval_case *const *cases,
     if (!ms_eval_cases_shareable(r, cases[0], cases[i]))
       return ms_error_set(err, MS_ERR_ARG,
                           "ms_eval_group_run: cases %s and %s do not share their world "
-                          "(design, environment variant, seed or scenario differ)",
+                          "(design, environment variant, seed or the scenario's start differ)",
                           cases[0]->id, cases[i]->id);
   ms_status st = eval_group_run(r, cases, n, outs, status, errs);
   for (int i = 0; st != MS_OK && i < n; i++)
     if (status[i] != MS_OK)
       return ms_error_set(err, st, "case %s: %s", cases[i]->id, errs[i].message);
   return st;
+}
+
+double ms_eval_group_prefix(const ms_eval_runner *r, const ms_eval_case *const *cases, int n,
+                            int i) {
+  double dt = eval_runner_plan(r)->def.dt, T = eval_share_time(r, cases, n), tb = INFINITY;
+  if (isfinite(T)) { /* the branch step's time, as the runner takes it */
+    long k = (long)ceil(T / dt) - 1;
+    while (k >= 0 && (double)k * dt >= T) k--;
+    while ((double)(k + 1) * dt < T) k++;
+    tb = (double)k * dt;
+  }
+  double other = 0;
+  for (int j = 0; j < n; j++) {
+    if (j == i) continue;
+    double sj = cases[j]->duration;
+    if (!eval_same_scenario(r, cases[i], cases[j]) && tb < sj) sj = tb;
+    if (sj > other) other = sj;
+  }
+  return cases[i]->duration < other ? cases[i]->duration : other;
 }
 
 double ms_eval_share_prefix(const ms_eval_case *const *cases, int n, int i) {

@@ -62,6 +62,9 @@ static const char *const schema_sql =
     "  case_id TEXT NOT NULL REFERENCES cases(id), module INTEGER NOT NULL, t REAL NOT NULL,\n"
     "  north REAL, east REAL, heading REAL, radial_error REAL, heading_error REAL,\n"
     "  utilisation REAL, power REAL, PRIMARY KEY (case_id, module, t)) WITHOUT ROWID;\n"
+    "CREATE TABLE IF NOT EXISTS shared(\n"
+    "  case_id TEXT PRIMARY KEY REFERENCES cases(id), group_id TEXT NOT NULL,\n"
+    "  prefix_s REAL NOT NULL, n_cases INTEGER NOT NULL);\n"
     "INSERT OR IGNORE INTO meta VALUES ('schema_version', '" STORE_SCHEMA_VERSION "');\n";
 
 static ms_status db_error(ms_eval_store *s, ms_error *err, const char *what) {
@@ -495,6 +498,21 @@ ms_status ms_eval_store_case_status(ms_eval_store *s, const char *id,
   return st;
 }
 
+ms_status ms_eval_store_put_shared(ms_eval_store *s, const char *id, const char *group_id,
+                                   double prefix, int n_cases, ms_error *err) {
+  if (!s->mark) return ms_error_set(err, MS_ERR_STATE, "%s: opened for reading", s->path);
+  sqlite3_stmt *q = NULL;
+  ms_status st = prepare(s, &q, "INSERT OR REPLACE INTO shared VALUES (?, ?, ?, ?)", err);
+  if (st != MS_OK) return st;
+  sqlite3_bind_text(q, 1, id, -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(q, 2, group_id, -1, SQLITE_TRANSIENT);
+  sqlite3_bind_double(q, 3, prefix);
+  sqlite3_bind_int(q, 4, n_cases);
+  st = step_done(s, q, err, "shared");
+  sqlite3_finalize(q);
+  return st;
+}
+
 ms_status ms_eval_store_counts_get(ms_eval_store *s, ms_eval_store_counts *c, ms_error *err) {
   memset(c, 0, sizeof *c);
   sqlite3_stmt *q = NULL;
@@ -528,6 +546,16 @@ ms_status ms_eval_store_counts_get(ms_eval_store *s, ms_eval_store_counts *c, ms
     c->criteria_met = (long)col_real(q, 1);
   }
   sqlite3_finalize(q);
+  /* a store written before the shared table: none shared */
+  if (sqlite3_prepare_v2(s->db,
+                         "SELECT count(*), total(prefix_s) FROM shared WHERE prefix_s > 0",
+                         -1, &q, NULL) == SQLITE_OK) {
+    if (sqlite3_step(q) == SQLITE_ROW) {
+      c->shared = (long)sqlite3_column_int64(q, 0);
+      c->shared_s = col_real(q, 1);
+    }
+    sqlite3_finalize(q);
+  }
   return MS_OK;
 }
 

@@ -212,6 +212,40 @@ static int u64_cmp(const void *x, const void *y) {
   return a < b ? -1 : a > b;
 }
 
+/* The seed rule: (plan seed, design, environment variant, dt, replicate); the scenario and
+ * the duration change the id, not the seed (common random numbers across scenarios). */
+static void seeds_shared_across_scenarios(void **state) {
+  (void)state;
+  static const char *const text =
+      "kind: plan\nname: crn\nseed: 5\nduration: 2min\ndt: 0.5\nreplications: 2\n"
+      "criteria: {warmup: 30s}\n"
+      "designs:\n  - {name: a, file: ../mob/module.yaml}\n"
+      "scenarios:\n  - {name: s1}\n  - {name: s2, duration: 3min}\n"
+      "environments:\n  - {name: e, file: ../mob/env-test.yaml, grid: {wind.speed: [5, 9]}}\n";
+  ms_eval_plan *p = load_ok(text);
+  int n = ms_eval_plan_case_count(p);
+  assert_int_equal(n, 8);
+  int same = 0;
+  for (int i = 0; i < n; i++)
+    for (int j = i + 1; j < n; j++) {
+      const ms_eval_case *a = ms_eval_plan_case(p, i), *b = ms_eval_plan_case(p, j);
+      assert_string_not_equal(a->id, b->id);
+      int twins = a->replicate == b->replicate && a->rows[0] == b->rows[0];
+      assert_int_equal(a->seed == b->seed, twins); /* only the scenario differs */
+      same += twins;
+    }
+  assert_int_equal(same, 4);
+  /* dt is part of the streams' hash */
+  char *other = strdup(text);
+  memcpy(strstr(other, "dt: 0.5"), "dt: 0.4", 7);
+  ms_eval_plan *q = load_ok(other);
+  for (int i = 0; i < n; i++)
+    assert_true(ms_eval_plan_case(p, i)->seed != ms_eval_plan_case(q, i)->seed);
+  ms_eval_plan_free(q);
+  free(other);
+  ms_eval_plan_free(p);
+}
+
 static void seeds_distinct_and_derived(void **state) {
   (void)state;
   ms_eval_plan *p = load_ok(plan_a);
@@ -387,6 +421,7 @@ int main(void) {
       cmocka_unit_test(counts_by_hand),
       cmocka_unit_test(ids_stable),
       cmocka_unit_test(seeds_distinct_and_derived),
+      cmocka_unit_test(seeds_shared_across_scenarios),
       cmocka_unit_test(overrides_on_definitions),
       cmocka_unit_test(errors_with_positions),
       cmocka_unit_test(shipped_small_plan),

@@ -1,7 +1,9 @@
 /* Shared phases: cases of one group run in one world give, case by case, the same bits
  * as each run alone from its start (every metric, every recorded sample); groups form
  * only of cases whose world is built from the same things (design, environment variant,
- * seed, scenario content); a world stopped mid-way fails only the cases not finished. */
+ * seed) and whose scenarios start alike; scenarios that part at 20 min run the warm-up
+ * once and branch from a snapshot; a world stopped mid-way fails only the cases not
+ * finished; the paper plan's expansion and groups. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -110,10 +112,10 @@ static void group_equals_unshared(void **state) {
   ms_eval_plan_free(p);
 }
 
-/* Which cases group. The plan's own cases: every seed differs (the seed hashes the
- * scenario's name and the duration), so each case is alone. With the seeds made equal,
- * per variant: a and a_again (equal content, other name and duration) group; quiet
- * (no commands) and the other wind speed do not. */
+/* Which cases group. The plan's own cases: the seed leaves the scenario and duration out,
+ * so per variant a and a_again (equal content, other name and duration) group; quiet
+ * (another ramp: the worlds differ from the start) and the other wind speed do not:
+ * 4 groups. With the seeds made equal the same. */
 static void grouping(void **state) {
   (void)state;
   ms_eval_plan *p = load_text(two_scenarios);
@@ -125,8 +127,7 @@ static void grouping(void **state) {
   ms_error err;
   for (int i = 0; i < n; i++) idx[i] = ms_eval_plan_case(p, i);
   assert_int_equal(ms_eval_share_groups(r, idx, n, group, &ng, &err), MS_OK);
-  assert_int_equal(ng, 6);
-  for (int i = 0; i < n; i++) assert_int_equal(group[i], i);
+  assert_int_equal(ng, 4);
   /* the same seed everywhere: copies of the plan's cases */
   ms_eval_plan *q = load_text(two_scenarios);
   const ms_eval_plan_def *d = ms_eval_plan_def_of(q);
@@ -280,11 +281,106 @@ static void stopped_group(void **state) {
   ms_eval_plan_free(p);
 }
 
+/* The paper's scenarios after one shared warm-up: intact, bus A blackout at 20 min and
+ * dgps1 drifting at 20 min (models/plans/scenario-*.yaml), 25 min each: one group that
+ * runs 20 min once (the branch step at 1199.5 s, the last before the failures) and 5 min
+ * per scenario; each case equals its run from the start bit for bit, every metric and
+ * every recorded sample. The failures change the outcome (the intact case has no
+ * event_1_time; the radial error rms differs). */
+static const char three_scenarios[] =
+    "kind: plan\nname: branches\nseed: 3\nduration: 25min\ndt: 0.5\nrecord_every: 30s\n"
+    "criteria: {warmup: 15min}\n"
+    "designs: [{name: builtin, file: ../mob/module.yaml, record: true}]\n"
+    "scenarios:\n  - {name: intact, file: scenario-intact.yaml}\n"
+    "  - {name: bus, file: scenario-bus.yaml}\n  - {name: drift, file: scenario-drift.yaml}\n"
+    "environments: [{name: sea, file: ../mob/env-test.yaml}]\n";
+
+static void prefix_branches(void **state) {
+  (void)state;
+  ms_eval_plan *p = load_text(three_scenarios);
+  ms_eval_runner *r = runner(p);
+  assert_int_equal(ms_eval_plan_case_count(p), 3);
+  const ms_eval_case *g[3];
+  for (int i = 0; i < 3; i++) g[i] = ms_eval_plan_case(p, i);
+  int group[3], ng = 0;
+  ms_error err;
+  assert_int_equal(ms_eval_share_groups(r, g, 3, group, &ng, &err), MS_OK);
+  assert_int_equal(ng, 1);
+  for (int i = 0; i < 3; i++) assert_true(ms_eval_group_prefix(r, g, 3, i) == 1199.5);
+  ms_eval_result sh[3], al[3];
+  ms_status st[3];
+  ms_error errs[3];
+  for (int i = 0; i < 3; i++) ms_eval_result_init(&sh[i]), ms_eval_result_init(&al[i]);
+  if (ms_eval_group_run(r, g, 3, sh, st, errs, &err) != MS_OK) fail_msg("%s", err.message);
+  for (int i = 0; i < 3; i++) {
+    if (ms_eval_case_run(r, g[i], &al[i], &err) != MS_OK) fail_msg("%s", err.message);
+    same_bits(&sh[i], &al[i]);
+    assert_int_equal(sh[i].n_samples, 51); /* 25 min every 30 s, and t = 0 */
+  }
+  const ms_eval_plan_def *d = ms_eval_plan_def_of(p);
+  for (int i = 0; i < 3; i++) {
+    int intact = !strcmp(d->scenarios[g[i]->scenario].name, "intact");
+    assert_int_equal(metric(&sh[i], "event_1_time") != NULL, !intact);
+    if (!intact) assert_true(metric(&sh[i], "event_1_time")->value == 1200);
+    printf("%s: radial_error_rms %.6f m\n", d->scenarios[g[i]->scenario].name,
+           metric(&sh[i], "radial_error_rms")->value);
+  }
+  assert_true(metric(&sh[0], "radial_error_rms")->value !=
+                  metric(&sh[1], "radial_error_rms")->value &&
+              metric(&sh[1], "radial_error_rms")->value !=
+                  metric(&sh[2], "radial_error_rms")->value);
+  for (int i = 0; i < 3; i++) ms_eval_result_free(&sh[i]), ms_eval_result_free(&al[i]);
+  ms_eval_runner_free(r);
+  ms_eval_plan_free(p);
+}
+
+/* models/plans/paper.yaml expanded (nothing run): 2 designs x 3 sea states x 3 scenarios
+ * x 5 replications = 90 cases, ids unique and the same on a second load, and 30 groups
+ * of 3 - one per (design, sea state, replicate), its three scenarios sharing the 20-min
+ * warm-up (1199.5 s each). */
+static void paper_plan(void **state) {
+  (void)state;
+  ms_eval_plan *p = NULL, *q = NULL;
+  ms_error err;
+  if (ms_eval_plan_load(MS_SOURCE_DIR "/models/plans/paper.yaml", &p, NULL, &err) != MS_OK ||
+      ms_eval_plan_load(MS_SOURCE_DIR "/models/plans/paper.yaml", &q, NULL, &err) != MS_OK)
+    fail_msg("%s", err.message);
+  enum { N = 90 };
+  assert_int_equal(ms_eval_plan_case_count(p), N);
+  ms_eval_runner *r = runner(p);
+  const ms_eval_case *idx[N];
+  int group[N], ng = 0, size[N] = {0};
+  for (int i = 0; i < N; i++) {
+    idx[i] = ms_eval_plan_case(p, i);
+    assert_string_equal(idx[i]->id, ms_eval_plan_case(q, i)->id);
+    for (int j = 0; j < i; j++) assert_string_not_equal(idx[i]->id, idx[j]->id);
+  }
+  assert_int_equal(ms_eval_share_groups(r, idx, N, group, &ng, &err), MS_OK);
+  assert_int_equal(ng, 30);
+  for (int i = 0; i < N; i++) size[group[i]]++;
+  for (int k = 0; k < ng; k++) assert_int_equal(size[k], 3);
+  for (int i = 0; i < N; i++)
+    for (int j = 0; j < N; j++) {
+      const ms_eval_case *a = idx[i], *b = idx[j];
+      int expect = a->design == b->design && a->environment == b->environment &&
+                   a->replicate == b->replicate;
+      assert_int_equal(group[i] == group[j], expect);
+    }
+  const ms_eval_case *g[3];
+  int m = 0;
+  for (int i = 0; i < N && m < 3; i++)
+    if (group[i] == 0) g[m++] = idx[i];
+  for (int i = 0; i < 3; i++) assert_true(ms_eval_group_prefix(r, g, 3, i) == 1199.5);
+  ms_eval_runner_free(r);
+  ms_eval_plan_free(p), ms_eval_plan_free(q);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(group_equals_unshared), cmocka_unit_test(grouping),
       cmocka_unit_test(large_groups),          cmocka_unit_test(mob_group),
-      cmocka_unit_test(stopped_group),
+      cmocka_unit_test(stopped_group),         cmocka_unit_test(prefix_branches),
+      cmocka_unit_test(paper_plan),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
