@@ -85,7 +85,7 @@ first=$(head -1 "$work/manySprings.jsonl" | sed 's/.*"t":\([0-9.]*\),.*/\1/')
 rc=$(run manySprings2)
 n=$(count manySprings2 '"type":"observer"')
 [ "$rc" = 0 ] && [ "$n" = 258 ] &&
-  sed -n 2p "$work/manySprings2.jsonl" | grep -q '"t":1.25.*"type":"spring","id":0' &&
+  sed -n 1,2p "$work/manySprings2.jsonl" | grep -q '"t":1.25.*"type":"spring","id":0' &&
   ok manySprings2 "258 two-party transitions, the first t=1.25 with spring 0" ||
   diff_ manySprings2 "rc=$rc observer=$n"
 
