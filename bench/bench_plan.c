@@ -12,10 +12,11 @@
  * the idle tail. Then the shared phases, in this process through the library
  * (ms_eval_group_run against ms_eval_case_run one case at a time):
  *   plan shared=... groups=... speedup_vs_unshared=... same_bits=1
- * on station keeping of 20, 40 and 60 min per (wind, replicate), the three sharing one
- * world (CPU time of this process, best of three each). The plan's seed rule gives each
- * scenario its own seed, so the bench gives the cases of a group one seed (what a rule without
- * the scenario in the seed would do). Usage: bench_plan [CASES [SUBSET]] (defaults 1000 and
+ * on the paper plan's three scenarios (models/plans/scenario-{intact,bus,drift}.yaml: the
+ * failures at 20 min) of 30 min per (wind, replicate), the plan's own seeds (the seed
+ * rule leaves the scenario out, so the three group): 20 min simulated once and 3 x 10 min
+ * branched from a snapshot against 3 x 30 min (ideal 1.8; CPU time of this process, best
+ * of three each). Usage: bench_plan [CASES [SUBSET]] (defaults 1000 and
  * 100); the CLI is found beside the build (../bin/mobshift from this program) or in $MOBSHIFT.
  */
 #include <limits.h>
@@ -131,11 +132,11 @@ static int same_bits(const ms_eval_result *a, const ms_eval_result *b) {
 
 static int shared_figures(void) {
   const char *text =
-      "kind: plan\nname: bench_shared\nseed: 3\nduration: 1h\ndt: 0.5\nreplications: 2\n"
+      "kind: plan\nname: bench_shared\nseed: 3\nduration: 30min\ndt: 0.5\nreplications: 2\n"
       "criteria: {warmup: 10min}\n"
       "designs: [{name: default, file: ../mob/module.yaml}]\n"
-      "scenarios: [{name: sk20, duration: 20min}, {name: sk40, duration: 40min},\n"
-      "            {name: sk60, duration: 60min}]\n"
+      "scenarios: [{name: intact, file: scenario-intact.yaml},\n"
+      "            {name: bus, file: scenario-bus.yaml}, {name: drift, file: scenario-drift.yaml}]\n"
       "environments: [{name: ss5, file: ../mob/env-ss5.yaml, grid: {wind.speed: [12, 16]}}]\n";
   ms_eval_plan *p = NULL;
   ms_eval_runner *r = NULL;
@@ -149,14 +150,10 @@ static int shared_figures(void) {
   static ms_eval_case cs[SHARE_CASES];
   const ms_eval_case *ptr[SHARE_CASES];
   int group[SHARE_CASES], ng = 0;
-  /* one seed per (variant, replicate): what the scenarios of a group need to share */
-  for (int i = 0; i < n; i++) {
-    cs[i] = *ms_eval_plan_case(p, i);
-    cs[i].seed = 1000003u * (uint64_t)(cs[i].rows[0] + 1) + (uint64_t)cs[i].replicate;
-    ptr[i] = &cs[i];
-  }
+  for (int i = 0; i < n; i++) cs[i] = *ms_eval_plan_case(p, i), ptr[i] = &cs[i];
   if (ms_eval_share_groups(r, ptr, n, group, &ng, &err) != MS_OK)
     return fail("groups", err.message);
+  if (ng != 4) return fail("shared plan", "expected 4 groups of 3");
   static ms_eval_result alone[SHARE_CASES], shared[SHARE_CASES];
   ms_status st[SHARE_CASES];
   ms_error errs[SHARE_CASES];
@@ -188,7 +185,7 @@ static int shared_figures(void) {
   for (int i = 0; i < n; i++) same &= same_bits(&alone[i], &shared[i]);
   printf(
       "plan shared=%d groups=%d speedup_vs_unshared=%.3f same_bits=%d cpu_unshared_s=%.2f "
-      "cpu_shared_s=%.2f (20/40/60 min per group: ideal 2.000; seeds equal per group)\n",
+      "cpu_shared_s=%.2f (intact/bus/drift of 30 min parting at 20 min: ideal 1.800)\n",
       n, ng, t_alone / t_shared, same, t_alone, t_shared);
   for (int i = 0; i < n; i++) ms_eval_result_free(&alone[i]), ms_eval_result_free(&shared[i]);
   ms_eval_runner_free(r);
