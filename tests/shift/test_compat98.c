@@ -217,10 +217,32 @@ static void check(const char *name, const char *file, const char *define, const 
   trace_free(&t);
 }
 
-#define EXAMPLE(n)                                     \
-  static void n(void **state) {                        \
-    (void)state;                                       \
-    check(#n, "examples/" #n ".hs", NULL, NULL, 0.05); \
+/* The 1998 distribution's examples are another project's programs: they are not in
+ * this repository. MS_SHIFT98_EXAMPLES names the examples folder of a checkout of the
+ * public repository marcoxa/SHIFT; without it the example tests are skipped (their
+ * 1998 traces stay committed), and the programs written here (road98, ball) run. */
+static const char *examples_dir(void) {
+  const char *d = getenv("MS_SHIFT98_EXAMPLES");
+  return d && d[0] ? d : NULL;
+}
+
+static void check_example(const char *name, const char *lib) {
+  const char *dir = examples_dir();
+  if (!dir) {
+    fprintf(stderr, "%s: skipped (set MS_SHIFT98_EXAMPLES to a checkout's examples/)\n", name);
+    skip();
+  }
+  char path[1024];
+  snprintf(path, sizeof path, "%s/%s.hs", dir, name);
+  trace t = run_program(path, NULL, lib, 0.05, 2000);
+  compare(name, &t, NULL);
+  trace_free(&t);
+}
+
+#define EXAMPLE(n)              \
+  static void n(void **state) { \
+    (void)state;                \
+    check_example(#n, NULL);    \
   }
 EXAMPLE(linklist)
 EXAMPLE(ljoin)
@@ -236,12 +258,26 @@ EXAMPLE(setupprec)
  * cfunction's functions come from its own file, compiled here with the system cc). */
 static void cfunction(void **state) {
   (void)state;
-  char lib[512], cmd[1200];
+  const char *dir = examples_dir();
+  if (!dir) {
+    fprintf(stderr, "cfunction: skipped (set MS_SHIFT98_EXAMPLES)\n");
+    skip();
+  }
+  char lib[512], cmd[2400];
   snprintf(lib, sizeof lib, "%s/compat98_cfun.so", MS_BINARY_DIR);
-  snprintf(cmd, sizeof cmd, "cc -shared -fPIC -w -include stdio.h -o '%s' '%s'", lib,
-           COMPAT "/examples/cfun.c");
+  snprintf(cmd, sizeof cmd, "cc -shared -fPIC -w -include stdio.h -o '%s' '%s/cfun.c'", lib,
+           dir);
   if (system(cmd) != 0) skip();
-  check("cfunction", "examples/cfunction.hs", NULL, lib, 0.05);
+  check_example("cfunction", lib);
+}
+
+/* Written here (tests/shift/programs/ball.hs): a ball bouncing ever faster, 1939
+ * collective transitions in 2000 steps of 0.05 s under the 1998 run-time. */
+static void ball(void **state) {
+  (void)state;
+  trace t = run_program(MS_SOURCE_DIR "/tests/shift/programs/ball.hs", NULL, NULL, 0.05, 2000);
+  compare("ball", &t, NULL);
+  trace_free(&t);
 }
 
 static void road98_100(void **state) {
@@ -257,7 +293,14 @@ static void road98_1000(void **state) {
 /* random(): the SV's three creations (t = 1, 2, 3 s), compared line for line. */
 static void bounce(void **state) {
   (void)state;
-  trace t = run_program(COMPAT "/examples/bounce.hs", NULL, NULL, 0.05, 2000);
+  const char *dir = examples_dir();
+  if (!dir) {
+    fprintf(stderr, "bounce: skipped (set MS_SHIFT98_EXAMPLES)\n");
+    skip();
+  }
+  char path[1024];
+  snprintf(path, sizeof path, "%s/bounce.hs", dir);
+  trace t = run_program(path, NULL, NULL, 0.05, 2000);
   assert_int_equal(compare("bounce", &t, "SV"), 3);
   trace_free(&t);
 }
@@ -316,13 +359,21 @@ static void snapshot_continues(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(linklist),     cmocka_unit_test(ljoin),
-      cmocka_unit_test(manySprings),  cmocka_unit_test(manySprings2),
-      cmocka_unit_test(manySprings3), cmocka_unit_test(mutex),
-      cmocka_unit_test(particle),     cmocka_unit_test(precedence),
-      cmocka_unit_test(setupprec),    cmocka_unit_test(cfunction),
-      cmocka_unit_test(road98_100),   cmocka_unit_test(road98_1000),
-      cmocka_unit_test(bounce),       cmocka_unit_test(snapshot_continues),
+      cmocka_unit_test(linklist),
+      cmocka_unit_test(ljoin),
+      cmocka_unit_test(manySprings),
+      cmocka_unit_test(manySprings2),
+      cmocka_unit_test(manySprings3),
+      cmocka_unit_test(mutex),
+      cmocka_unit_test(particle),
+      cmocka_unit_test(precedence),
+      cmocka_unit_test(setupprec),
+      cmocka_unit_test(cfunction),
+      cmocka_unit_test(road98_100),
+      cmocka_unit_test(road98_1000),
+      cmocka_unit_test(bounce),
+      cmocka_unit_test(ball),
+      cmocka_unit_test(snapshot_continues),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -3,7 +3,10 @@
 # SHIFT 1998 tool chain built by /work/shared/tools/shift98/build.sh (SHIFT98=its
 # directory) and python3; not part of `make test`, which reads the committed traces.
 #
-#   SHIFT98=/tmp/shift98 tests/shift/compat/make_traces.sh
+#   SHIFT98=/tmp/shift98 EXAMPLES=SRC/examples tests/shift/compat/make_traces.sh
+#
+# EXAMPLES: the examples folder of a checkout of marcoxa/SHIFT (the 1998 distribution's
+# programs are not in this repository); the programs written here are traced too.
 #
 # For every program: compile with the 1998 shic and run-time (Boehm GC build), trace
 # every type through the tty debugger in batch mode, normalise (normalize.py) into
@@ -11,6 +14,7 @@
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 S=${SHIFT98:?set SHIFT98 to the patched, built SHIFT 1998 tree}
+ex=${EXAMPLES:?set EXAMPLES to the examples folder of a checkout of marcoxa/SHIFT}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 mkdir -p "$here/traces"
@@ -25,7 +29,7 @@ trace98() {
   cp "$src" "$work/$name/$base.hs"
   local extra=""
   if [ "$name" = cfunction ]; then
-    cp "$here/examples/cfun.c" "$work/$name/"
+    cp "$ex/cfun.c" "$work/$name/"
     extra="$work/$name/cfun.c"
   fi
   (cd "$work/$name" && CPP="/usr/bin/cpp $*" "$S/compiler/shic" "$base.hs") 2> "$work/$name/shic.err" ||
@@ -45,10 +49,12 @@ trace98() {
 
 for f in bounce cfunction linklist ljoin manySprings manySprings2 manySprings3 mutex particle \
   precedence setupprec; do
-  trace98 "$f" "$here/examples/$f.hs" 2000 0.05
+  trace98 "$f" "$ex/$f.hs" 2000 0.05
 done
+# written here
+trace98 ball "$here/../programs/ball.hs" 2000 0.05
 # var-circuit: shic rejects the variable `count` (a keyword); renamed for 1998 only
-sed 's/\bcount\b/cnt/g' "$here/examples/var-circuit.hs" > "$work/var-circuit.hs"
+sed 's/\bcount\b/cnt/g' "$ex/var-circuit.hs" > "$work/var-circuit.hs"
 trace98 var-circuit "$work/var-circuit.hs" 2000 0.05
 # road98 (h = 0.01 s, 2000 steps) at N = 100 and 1000
 trace98 road98-100 "$here/road98.hs" 2000 0.01 -DN=100
