@@ -191,22 +191,26 @@ static ms_status add_mob_events(const ms_dp_system *s, ms_type *t) {
 }
 
 /* One model for every scenario: a link per kind of target and a channel per (kind,
- * open event of its type), one per kind without a synchronisation (35 for the shipped
- * DP file). Every channel synchronises through a link, so none is passive and the
- * kernel's 32-bit cache of the edges that cannot start a search (discrete.c,
- * skip_mask) stays empty whatever their number. */
+ * open event of its type), and one for a bus without a synchronisation (a generator
+ * trip that leaves a generator): 30 for the shipped DP file. The kernel's discrete phase
+ * keeps a 32-bit mask per mode of the edges that cannot start a search (discrete.c,
+ * skip_mask; an edge past 32 would read another's bit), so more are refused. */
 static ms_status per_kind_channels(ms_dp_system *s, ms_type *t, int mode, ms_error *err) {
   for (int l = 0; l < DP_LINK_COUNT; l++) {
     const ms_type *tt = link_type(s, l);
     if (!tt) continue;
     int link = s->vsc.link[l] = ms_type_add_var(t, link_names[l], MS_VAR_LINK, MS_ROLE_STATE, 0);
+    /* without a synchronisation: only a bus's generator trip that leaves a generator */
     if (link < 0 || ms_type_set_var_target(t, link, tt) != MS_OK ||
-        add_channel(s, t, mode, link, l, -1, -1) < 0)
+        (l == DP_LINK_BUS && add_channel(s, t, mode, link, l, -1, -1) < 0))
       return dp_model_error(s, err, "Scenario commands");
     for (int e = 0; e < ms_type_event_count(tt); e++)
       if (ms_type_event_kind(tt, e) == MS_EVENT_OPEN && add_channel(s, t, mode, link, l, e, -1) < 0)
         return dp_model_error(s, err, "Scenario commands");
   }
+  if (s->n_chan > 32)
+    return ms_error_set(err, MS_ERR_LIMIT, "dp system: the Scenario needs %d transitions; the "
+                        "kernel's discrete phase takes 32 edges in one mode", s->n_chan);
   return MS_OK;
 }
 
