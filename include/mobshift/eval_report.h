@@ -74,6 +74,8 @@ typedef struct ms_report_def {
   int width, height; /* size of one plot [px] */
   int capability;    /* 1: the designs' DP capability polar (Level 1, intact; one-module
                         designs whose files read), one plot after the recorded cases */
+  int views;         /* 1: each plotted recorded case's animated view (eval_view.h) from
+                        its series, under its footprint, in an iframe */
 } ms_report_def;
 
 ms_report_def ms_report_def_default(void);

@@ -6,6 +6,8 @@
  * variant its overrides from the `params` JSON) with its `record` flag. */
 #include <mobshift/eval_capability.h>
 #include <mobshift/eval_report.h>
+#include <mobshift/eval_view.h>
+#include <mobshift/mobile_base.h>
 
 #include <math.h>
 #include <stdarg.h>
@@ -189,6 +191,11 @@ struct ms_report {
   int cap_ok[MS_EVAL_MAX_DESIGNS];
   char cap_note[MS_EVAL_MAX_DESIGNS][192];
   int n_cap; /* designs with a polar */
+  /* the designs' files as the store names them (owned; NULL when not given) */
+  char *dkind[MS_EVAL_MAX_DESIGNS], *dfile[MS_EVAL_MAX_DESIGNS], *ddp[MS_EVAL_MAX_DESIGNS],
+      *dover[MS_EVAL_MAX_DESIGNS];
+  char **views; /* [n_view_slots]: the animated view of plot k's case (footprints), or NULL */
+  int n_view_slots, n_views;
 };
 
 ms_report_def ms_report_def_default(void) {
@@ -198,6 +205,7 @@ ms_report_def ms_report_def_default(void) {
   d.width = 560;
   d.height = 400;
   d.capability = 1;
+  d.views = 1;
   return d;
 }
 
@@ -210,6 +218,10 @@ void ms_report_free(ms_report *r) {
   free(r->group_rank);
   free(r->names);
   free(r->acc);
+  for (int k = 0; k < r->n_view_slots; k++) free(r->views[k]);
+  free(r->views);
+  for (int d = 0; d < MS_EVAL_MAX_DESIGNS; d++)
+    free(r->dkind[d]), free(r->dfile[d]), free(r->ddp[d]), free(r->dover[d]);
   free(r->plots);
   free(r->cap);
   ms_eval_store_close(r->store);
@@ -638,13 +650,17 @@ static int design_capability(const char *kind, const char *file, const char *dp_
   return ok;
 }
 
-/* Every design's Level 1 intact polar, from the files the store names. */
-static ms_status load_capability(ms_report *r, ms_error *err) {
-  if (!r->def.capability || r->n_designs == 0) return MS_OK;
-  r->cap = calloc((size_t)r->n_designs, sizeof *r->cap);
-  if (!r->cap) return ms_error_set(err, MS_ERR_NOMEM, "out of memory");
-  for (int d = 0; d < r->n_designs; d++)
-    snprintf(r->cap_note[d], sizeof r->cap_note[d], "not in the store's designs table");
+static char *dup_text(const unsigned char *s) {
+  if (!s) return NULL;
+  size_t n = strlen((const char *)s) + 1;
+  char *d = malloc(n);
+  if (d) memcpy(d, s, n);
+  return d;
+}
+
+/* The designs' kind, file, DP file and overrides, as the store's designs table names
+ * them (what the capability polar and the views are made from). */
+static ms_status read_design_files(ms_report *r, ms_error *err) {
   sqlite3 *db = NULL;
   sqlite3_stmt *q = NULL;
   ms_status st = MS_OK;
@@ -655,22 +671,131 @@ static ms_status load_capability(ms_report *r, ms_error *err) {
     goto done;
   }
   sqlite3_busy_timeout(db, 10000);
-  while (sqlite3_step(q) == SQLITE_ROW) {
-    const char *col[5];
-    for (int i = 0; i < 5; i++) col[i] = (const char *)sqlite3_column_text(q, i);
+  while (st == MS_OK && sqlite3_step(q) == SQLITE_ROW) {
+    const unsigned char *name = sqlite3_column_text(q, 0);
     int d = -1;
-    for (int k = 0; col[0] && k < r->n_designs; k++)
-      if (!strcmp(r->designs[k], col[0])) d = k;
-    if (d < 0 || !col[2]) continue;
-    r->cap_ok[d] = design_capability(col[1], col[2], col[3], col[4], &r->cap[d], r->cap_note[d],
-                                     sizeof r->cap_note[d]);
-    r->n_cap += r->cap_ok[d];
+    for (int k = 0; name && k < r->n_designs; k++)
+      if (!strcmp(r->designs[k], (const char *)name)) d = k;
+    if (d < 0 || r->dfile[d]) continue;
+    r->dkind[d] = dup_text(sqlite3_column_text(q, 1));
+    r->dfile[d] = dup_text(sqlite3_column_text(q, 2));
+    r->ddp[d] = dup_text(sqlite3_column_text(q, 3));
+    r->dover[d] = dup_text(sqlite3_column_text(q, 4));
+    if (!r->dkind[d] || !r->dfile[d])
+      st = ms_error_set(err, MS_ERR_NOMEM, "out of memory reading the designs");
   }
 done:
   sqlite3_finalize(q);
   sqlite3_close(db);
-  if (st == MS_OK && r->n_cap > 0)
-    r->plots[r->n_plots++] = (rp_plot){MS_REPORT_PLOT_CAPABILITY, -1, 0};
+  return st;
+}
+
+/* Every design's Level 1 intact polar, from the files the store names. */
+static ms_status load_capability(ms_report *r, ms_error *err) {
+  if (!r->def.capability || r->n_designs == 0) return MS_OK;
+  r->cap = calloc((size_t)r->n_designs, sizeof *r->cap);
+  if (!r->cap) return ms_error_set(err, MS_ERR_NOMEM, "out of memory");
+  for (int d = 0; d < r->n_designs; d++) {
+    if (!r->dfile[d]) {
+      snprintf(r->cap_note[d], sizeof r->cap_note[d], "not in the store's designs table");
+      continue;
+    }
+    r->cap_ok[d] = design_capability(r->dkind[d], r->dfile[d], r->ddp[d], r->dover[d],
+                                     &r->cap[d], r->cap_note[d], sizeof r->cap_note[d]);
+    r->n_cap += r->cap_ok[d];
+  }
+  if (r->n_cap > 0) r->plots[r->n_plots++] = (rp_plot){MS_REPORT_PLOT_CAPABILITY, -1, 0};
+  return MS_OK;
+}
+
+/* ------------------------------------------------------------------ views -- */
+
+/* The module file of design d (a MOB's module file for a MOB design) read into md; 0
+ * when it does not read (the view then draws markers, not outlines). */
+static int design_module(const ms_report *r, int d, ms_mob_module_def *md) {
+  if (!r->dfile[d] || !r->dkind[d]) return 0;
+  const char *file = r->dfile[d];
+  ms_mb_def *mb = NULL;
+  ms_error e;
+  if (!strcmp(r->dkind[d], "mob")) {
+    if (!(mb = malloc(sizeof *mb))) return 0;
+    *mb = ms_mb_def_default();
+    if (ms_mb_read(file, mb, NULL, &e) != MS_OK) {
+      free(mb);
+      return 0;
+    }
+    file = mb->module;
+  }
+  *md = ms_mob_module_def_default();
+  int ok = ms_mob_module_read(file, md, NULL, &e) == MS_OK;
+  free(mb);
+  return ok;
+}
+
+/* One module's recorded samples as a run table (t, x = north, y = east, psi,
+ * error_radial: what the view draws). */
+static ms_status module_table(const series_buf *S, int m, ms_run_table *T, ms_error *err) {
+  static char *names[] = {"t[s]", "x[m]", "y[m]", "psi[rad]", "error_radial[m]"};
+  long n = 0;
+  for (long i = 0; i < S->n; i++) n += S->x[i].module == m;
+  T->n_cols = 5, T->n_rows = n, T->names = names;
+  T->data = malloc((size_t)(n ? n : 1) * 5 * sizeof *T->data);
+  if (!T->data) return ms_error_set(err, MS_ERR_NOMEM, "out of memory for a view");
+  double *p = T->data;
+  for (long i = 0; i < S->n; i++) {
+    const ms_eval_sample *x = &S->x[i];
+    if (x->module != m) continue;
+    *p++ = x->t, *p++ = x->north, *p++ = x->east, *p++ = x->heading, *p++ = x->radial_error;
+  }
+  return MS_OK;
+}
+
+/* The animated view (eval_view.h) of each footprint plot's case, from its recorded
+ * series, with the design's module outline when its file reads. */
+static ms_status load_views(ms_report *r, ms_error *err) {
+  if (!r->def.views || r->n_plots == 0) return MS_OK;
+  r->views = calloc((size_t)r->n_plots, sizeof *r->views);
+  if (!r->views) return ms_error_set(err, MS_ERR_NOMEM, "out of memory");
+  r->n_view_slots = r->n_plots;
+  ms_mob_module_def *md = malloc(sizeof *md * MS_EVAL_MAX_DESIGNS);
+  int have[MS_EVAL_MAX_DESIGNS] = {0}; /* 0 unread, 1 read, -1 does not read */
+  if (!md) return ms_error_set(err, MS_ERR_NOMEM, "out of memory");
+  series_buf S = {0};
+  ms_status st = MS_OK;
+  for (int k = 0; st == MS_OK && k < r->n_plots; k++) {
+    const rp_plot *p = &r->plots[k];
+    if (p->kind != MS_REPORT_PLOT_FOOTPRINT) continue;
+    const rp_case *c = &r->cases[p->c];
+    if ((st = read_series(r, p->c, &S, err)) != MS_OK) break;
+    if (!have[c->design])
+      have[c->design] = design_module(r, c->design, &md[c->design]) ? 1 : -1;
+    ms_run_table T[MS_MB_MAX_MODULES];
+    ms_view_module vm[MS_MB_MAX_MODULES];
+    static const char *const mnames[MS_MB_MAX_MODULES] = {"m1", "m2", "m3", "m4", "m5"};
+    int n = p->modules < MS_MB_MAX_MODULES ? p->modules : MS_MB_MAX_MODULES;
+    int made = 0;
+    for (; st == MS_OK && made < n; made++) {
+      if ((st = module_table(&S, made, &T[made], err)) != MS_OK) break;
+      vm[made] = (ms_view_module){n > 1 ? mnames[made] : "module", &T[made]};
+    }
+    ms_view_def vd = ms_view_def_default();
+    char title[160];
+    snprintf(title, sizeof title, "%s, replicate %d, case %s", r->designs[c->design],
+             c->replicate, c->id);
+    vd.title = title;
+    vd.max_frames = 600;
+    vd.module = have[c->design] > 0 ? &md[c->design] : NULL;
+    ms_report_text t;
+    ms_report_text_init(&t);
+    if (st == MS_OK && ms_view_html(&vd, vm, n, NULL, 0, &t, NULL, err) == MS_OK && !t.failed) {
+      r->views[k] = t.s, r->n_views++;
+      t.s = NULL;
+    }
+    ms_report_text_free(&t);
+    for (int i = 0; i < made; i++) free(T[i].data);
+  }
+  free(S.x);
+  free(md);
   return st;
 }
 
@@ -727,6 +852,8 @@ ms_status ms_report_load(const char *path, const ms_report_def *def,
     if (st == MS_OK) st = load_metrics(r, progress, user, err);
   }
   if (st == MS_OK) st = choose_plots(r, err);
+  if (st == MS_OK && (r->def.capability || r->def.views)) st = read_design_files(r, err);
+  if (st == MS_OK) st = load_views(r, err);
   if (st == MS_OK) st = load_capability(r, err);
   if (st != MS_OK) {
     ms_report_free(r);
@@ -1139,6 +1266,18 @@ static void html_plots(ms_report_text *t, const ms_report *r, const char *const 
     ms_report_text_html(t, r->designs[c->design]);
     ms_report_text_printf(t, ", replicate %d, case %s</figcaption>\n</figure>\n", c->replicate,
                           c->id);
+    if (k < r->n_view_slots && r->views[k]) {
+      /* the view's page (its own script) inside an iframe's srcdoc: the report itself
+       * stays free of scripts, the page runs sandboxed in its frame */
+      ms_report_text_printf(t,
+                            "<details class=\"view\"><summary>animated view of case %s"
+                            "</summary>\n<iframe class=\"view\" title=\"view of %s\" "
+                            "sandbox=\"allow-scripts\" width=\"100%%\" height=\"640\" "
+                            "srcdoc=\"",
+                            c->id, c->id);
+      ms_report_text_html(t, r->views[k]);
+      ms_report_text_printf(t, "\"></iframe>\n</details>\n");
+    }
   }
 }
 

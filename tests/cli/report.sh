@@ -51,6 +51,22 @@ text = open(path, encoding="utf-8").read()
 VOID = {"meta", "br", "img", "hr", "link", "input", "col", "wbr", "source"}
 errors = []
 
+
+class Inner(HTMLParser):
+    """What a view page (an iframe's srcdoc) loads from elsewhere: nothing allowed."""
+
+    def __init__(self):
+        super().__init__(convert_charrefs=True)
+        self.external = []
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if tag in ("link", "iframe", "img") or "src" in a:
+            self.external.append(tag)
+        for k, v in attrs:
+            if k.endswith("href") and v and not v.startswith("#"):
+                self.external.append(f"{tag} {k}={v}")
+
 class Check(HTMLParser):
     def __init__(self):
         super().__init__(convert_charrefs=True)
@@ -60,7 +76,14 @@ class Check(HTMLParser):
 
     def handle_starttag(self, tag, attrs):
         a = dict(attrs)
-        if tag in ("script", "link", "iframe", "img") or "src" in a:
+        if tag == "iframe" and "srcdoc" in a and "src" not in a:
+            # a recorded case's view: its page inline; inside it an inline script is
+            # allowed, nothing that loads from elsewhere
+            self.views = getattr(self, "views", 0) + 1
+            inner = Inner()
+            inner.feed(a["srcdoc"])
+            self.external += [f"view: {x}" for x in inner.external]
+        elif tag in ("script", "link", "iframe", "img") or "src" in a:
             self.external.append(tag)
         for k, v in attrs:
             if k.endswith("href") and v and not v.startswith("#"):
@@ -110,6 +133,8 @@ if not text.startswith("<!DOCTYPE html>"):
     errors.append("no doctype")
 if p.external:
     errors.append(f"external references: {p.external[:5]}")
+if getattr(p, "views", 0) != 20:
+    errors.append(f"{getattr(p, 'views', 0)} case views, expected 20 (one per plotted case)")
 if p.tables != 5:
     errors.append(f"{p.tables} moe tables, expected 5")
 if p.svg != 41:

@@ -260,6 +260,12 @@ static void store_report(void **state) {
   assert_int_equal(count(h, "<svg"), 2);
   assert_non_null(strstr(h, "(plot 1 was not made)"));
   assert_non_null(strstr(h, "<h2>DP capability</h2>"));
+  /* each plotted case's animated view under its footprint, its page escaped into an
+   * iframe's srcdoc: the report's own markup holds no script */
+  assert_int_equal(count(h, "<iframe class=\"view\""), 3);
+  assert_int_equal(count(h, "<details class=\"view\"><summary>animated view of case "), 3);
+  assert_null(strstr(h, "<script"));
+  assert_non_null(strstr(h, "srcdoc=\"&lt;!DOCTYPE html&gt;"));
   assert_non_null(strstr(h, "(plot 7 was not made)"));
   assert_non_null(strstr(h, "boom &lt;at&gt; step 3"));
   assert_non_null(strstr(h, "fp1_stop / test_sea / calm"));
@@ -295,7 +301,7 @@ static void store_report(void **state) {
   ms_report_free(r);
   /* max_cases 0 and no capability: nothing plotted */
   d = ms_report_def_default();
-  d.max_cases = 0, d.capability = 0;
+  d.max_cases = 0, d.capability = 0, d.views = 0;
   assert_int_equal(ms_report_load(db_path, &d, NULL, NULL, &r, &err), MS_OK);
   ms_report_info_get(r, &info);
   assert_int_equal(info.n_plots, 0);
