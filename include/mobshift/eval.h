@@ -7,7 +7,8 @@
  *             cases) x replications, the evaluation criteria, duration, dt, a seed.
  *             Expanded into cases, each with a stable id (a hash of its content: names
  *             and override values, never its position) and a seed derived from (plan
- *             seed, case, replicate) by ms_seed_derive.
+ *             seed, design, environment variant, dt, replicate) by ms_seed_derive - not
+ *             the scenario, so a case's scenarios share their streams and a prefix.
  *   runner    runs one case in this process: the case's files (read once per runner),
  *             its overrides, its world, its metrics (the station-keeping summary of
  *             ms_dp_metrics per module; for a MOB the supervisor's, bridges' and
