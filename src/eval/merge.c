@@ -152,6 +152,12 @@ static const char *const copy_sql =
     "(SELECT id FROM temp.taken);\n"
     "INSERT OR IGNORE INTO main.designs SELECT * FROM src.designs;\n";
 
+/* The shared-phase rows of the cases taken (an input written before the table: none). */
+static const char *const copy_shared_sql =
+    "DELETE FROM main.shared WHERE case_id IN (SELECT id FROM temp.taken);\n"
+    "INSERT INTO main.shared SELECT * FROM src.shared WHERE case_id IN "
+    "(SELECT id FROM temp.taken);\n";
+
 /* Cases done in both with different metrics (name, unit or value; NULLs equal). */
 static const char *const disagree_sql =
     "SELECT count(*) FROM src.cases s JOIN main.cases m ON m.id = s.id WHERE s.status = "
@@ -183,6 +189,11 @@ static ms_status merge_one(sqlite3 *db, const char *out, int first, ms_eval_merg
                "SELECT count(*) FROM temp.taken WHERE id IN (SELECT id FROM main.cases)", &rep,
                err);
   if (st == MS_OK) st = run(db, out, copy_sql, err);
+  long has_shared = 0;
+  if (st == MS_OK)
+    st = count(db, out, "SELECT count(*) FROM src.sqlite_master WHERE name = 'shared'",
+               &has_shared, err);
+  if (st == MS_OK && has_shared) st = run(db, out, copy_shared_sql, err);
   if (st == MS_OK && (st = run(db, out, "COMMIT", err)) == MS_OK) {
     m->duplicates += dup, m->disagreeing += dis, m->replaced += rep;
     return MS_OK;

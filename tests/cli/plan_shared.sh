@@ -3,7 +3,7 @@
 # bus A blackout at 20 min, dgps1 drifting at 20 min; models/plans/scenario-*.yaml) x 2
 # replications, 22 min each, forms 2 groups of 3 that run their 20-min warm-up once; the
 # store's table shared holds the 6 cases (group id = the group's first id, prefix
-# 1199.5 s, 3 cases); plan status says 6 shared; and `plan run --case ID` - the case
+# 1199.5 s, 3 cases), which plan merge copies; plan status says 6 shared; and `plan run --case ID` - the case
 # alone from its start - prints the metrics the shared run stored, byte for byte.
 # $1 = mobshift binary, $2 = source dir, $3 = scratch dir.
 set -u
@@ -36,6 +36,10 @@ if command -v sqlite3 > /dev/null; then
   [ "$rows" = "6|2|1199.5|1199.5|3|3" ] || die "shared table: $rows"
   gid=$(sqlite3 "$dir/s.db" "SELECT group_id FROM shared s WHERE group_id <> (SELECT min(case_id) FROM shared t WHERE t.group_id = s.group_id)")
   [ -z "$gid" ] || die "group ids not their first case's: $gid"
+  # plan merge carries the table
+  "$bin" plan merge "$dir/s.db" -o "$dir/m.db" > /dev/null 2>&1 || die "plan merge failed"
+  q="SELECT case_id, group_id, printf('%!.17e', prefix_s), n_cases FROM shared ORDER BY case_id"
+  [ "$(sqlite3 "$dir/s.db" "$q")" = "$(sqlite3 "$dir/m.db" "$q")" ] || die "merge lost the shared table"
 fi
 n=0
 for id in $("$bin" plan status "$dir/s.db" --cases | awk '{print $1}' | grep -E '^[0-9a-f]{16}$'); do
