@@ -1313,7 +1313,7 @@ ms_status hy_discrete_phase(ms_world *w) {
       if (p->type->nevents && w->refs_dirty && build_refs(w) != MS_OK) goto out;
       const uint32_t skip = p->type->nevents ? skip_mask(w, slot) : 0u;
       for (int k = 0; k < md->ntrans; k++) {
-        if (skip & (1u << k)) continue;
+        if (k < 32 && (skip & (1u << k))) continue; /* the mask holds the first 32 */
         const hy_trans *tr = &p->type->trans[md->trans[k]];
         int found;
         if (tr->nsync == 0 && tr->nevents == 0) {
