@@ -13,70 +13,73 @@
 
 #include "commands.h"
 #include "run_internal.h"
+#include "eval/session_internal.h"
 
 static void run_usage(FILE *out) {
-  fprintf(out,
-          "usage: mobshift run MODULE.yaml --env ENV.yaml [--scenario SCEN.yaml] [--dp DP.yaml]\n"
-          "                    [--duration D] [--dt H] [--warmup W] [--out DIR] [--seed S]\n"
-          "                    [--every N] [--quiet]\n"
-          "       mobshift run MOB.yaml --env ENV.yaml [--scenario SCEN.yaml]\n"
-          "                    [--supervisor SUP.hs] [the same options]\n"
-          "\n"
-          "Puts one MOB module on dynamic positioning: its DP system (the module file's `dp`\n"
-          "key, a `kind: dp_system` file: thrusters, switchboards, position references,\n"
-          "gyros, wind sensors, voting, observer, thrust allocation, controller) keeps it on\n"
-          "station in the environment (wind, current, waves, solitons) while the scenario\n"
-          "(a `kind: scenario` file: load ramp-up, set points, manoeuvres, modes, device\n"
-          "failures by name) runs. One control step per integration step H. See docs/dp.md.\n"
-          "A MOB file (`kind: mob`) runs its modules, each on its DP system, end to end with\n"
-          "drawbridges, connectors and relative sensors between them under a supervisor\n"
-          "(the default, or --supervisor: a SHIFT file replacing the MOB file's); it writes\n"
-          "DIR/module_NAME.csv per module, DIR/bridge_K.csv per joint, the transition log\n"
-          "and a summary per module, per bridge and for the MOB. See docs/mob-base.md.\n"
-          "\n");
-  fprintf(out,
-          "options:\n"
-          "  --env FILE       environment file (required)\n"
-          "  --scenario FILE  scenario file (default: station keeping at the origin, heading\n"
-          "                   0, loads ramped up over 5 min, no failures)\n"
-          "  --dp FILE        DP system file (replaces the module file's `dp`)\n"
-          "  --duration D     simulated time: seconds or 3h, 10min, 1h30min (default 3h);\n"
-          "                   a whole number of steps H (another is refused: the run would\n"
-          "                   end past it), at most 1e9 steps\n"
-          "  --dt H           integration and control step [s] (default 0.5)\n"
-          "  --warmup W       start-up excluded from every statistic (default 10min); must\n"
-          "                   be shorter than the duration\n"
-          "  --out DIR        write DIR/timeseries.csv, DIR/transitions.jsonl and\n"
-          "                   DIR/summary.csv (DIR is created; a previous run's files\n"
-          "                   there are removed when the run starts)\n"
-          "  --seed S         seed of every random stream: waves, gusts, sensors (replaces\n"
-          "                   the environment file's seed)\n"
-          "  --every N        write every N-th step to the time series (default 1); the\n"
-          "                   statistics use every step\n"
-          "  --supervisor F   MOB runs: a SHIFT file holding the supervisor (replaces the\n"
-          "                   MOB file's; docs/mob-supervisor.md)\n"
-          "  --quiet          no progress on stderr\n"
-          "  -h, --help       this help\n"
-          "\n"
-          "timeseries.csv (units in every header): t[s]; the true LF pose x, y [m], psi [rad]\n"
-          "and velocities; the reference; the observer's estimate and bias; the position\n"
-          "error (true LF minus reference) north, east, radial [m] and heading error [rad];\n"
-          "forces in body axes [N, N, N m]: commanded, allocated, delivered by the\n"
-          "thrusters, wind, wave drift, current and damping, soliton, the inertial terms\n"
-          "(X/Y/N_coriolis: with them the loads sum to M nu'), the external force\n"
-          "(X/Y/N_ext: a MOB's connectors; 0 alone); env_scale (the ramp);\n"
-          "per thruster its thrust, azimuth, command, power and mode; per bus its load,\n"
-          "available power and mode; per position reference its measurement, mode and\n"
-          "voting status; the controller mode, dead reckoning, thrust utilisation, total\n"
-          "power; the named points' NED positions (LF + WF). Mode codes: docs/dp.md.\n"
-          "transitions.jsonl: every mode change (a failure, repair, controller mode, bus\n"
-          "blackout), one JSON object a line:\n"
-          "{\"t\":3600,\"type\":\"Thruster\",\"id\":0,\"name\":\"fp1\",\"from\":...,\"to\":...}.\n"
-          "summary.csv: metric,unit,value,note - after the warm-up: RMS, 95th percentile and\n"
-          "maximum of the radial position and heading errors (samples in transit mode left\n"
-          "out), thrust utilisation, power, bus load; after each failure (note: what failed):\n"
-          "peak error and time to recover; the drive-off.\n"
-          "\n");
+  fprintf(
+      out,
+      "usage: mobshift run MODULE.yaml --env ENV.yaml [--scenario SCEN.yaml] [--dp DP.yaml]\n"
+      "                    [--duration D] [--dt H] [--warmup W] [--out DIR] [--seed S]\n"
+      "                    [--every N] [--quiet]\n"
+      "       mobshift run MOB.yaml --env ENV.yaml [--scenario SCEN.yaml]\n"
+      "                    [--supervisor SUP.hs] [the same options]\n"
+      "\n"
+      "Puts one MOB module on dynamic positioning: its DP system (the module file's `dp`\n"
+      "key, a `kind: dp_system` file: thrusters, switchboards, position references,\n"
+      "gyros, wind sensors, voting, observer, thrust allocation, controller) keeps it on\n"
+      "station in the environment (wind, current, waves, solitons) while the scenario\n"
+      "(a `kind: scenario` file: load ramp-up, set points, manoeuvres, modes, device\n"
+      "failures by name) runs. One control step per integration step H. See docs/dp.md.\n"
+      "A MOB file (`kind: mob`) runs its modules, each on its DP system, end to end with\n"
+      "drawbridges, connectors and relative sensors between them under a supervisor\n"
+      "(the default, or --supervisor: a SHIFT file replacing the MOB file's); it writes\n"
+      "DIR/module_NAME.csv per module, DIR/bridge_K.csv per joint, the transition log\n"
+      "and a summary per module, per bridge and for the MOB. See docs/mob-base.md.\n"
+      "\n");
+  fprintf(
+      out,
+      "options:\n"
+      "  --env FILE       environment file (required)\n"
+      "  --scenario FILE  scenario file (default: station keeping at the origin, heading\n"
+      "                   0, loads ramped up over 5 min, no failures)\n"
+      "  --dp FILE        DP system file (replaces the module file's `dp`)\n"
+      "  --duration D     simulated time: seconds or 3h, 10min, 1h30min (default 3h);\n"
+      "                   a whole number of steps H (another is refused: the run would\n"
+      "                   end past it), at most 1e9 steps\n"
+      "  --dt H           integration and control step [s] (default 0.5)\n"
+      "  --warmup W       start-up excluded from every statistic (default 10min); must\n"
+      "                   be shorter than the duration\n"
+      "  --out DIR        write DIR/timeseries.csv, DIR/transitions.jsonl and\n"
+      "                   DIR/summary.csv (DIR is created; a previous run's files\n"
+      "                   there are removed when the run starts)\n"
+      "  --seed S         seed of every random stream: waves, gusts, sensors (replaces\n"
+      "                   the environment file's seed)\n"
+      "  --every N        write every N-th step to the time series (default 1); the\n"
+      "                   statistics use every step\n"
+      "  --supervisor F   MOB runs: a SHIFT file holding the supervisor (replaces the\n"
+      "                   MOB file's; docs/mob-supervisor.md)\n"
+      "  --quiet          no progress on stderr\n"
+      "  -h, --help       this help\n"
+      "\n"
+      "timeseries.csv (units in every header): t[s]; the true LF pose x, y [m], psi [rad]\n"
+      "and velocities; the reference; the observer's estimate and bias; the position\n"
+      "error (true LF minus reference) north, east, radial [m] and heading error [rad];\n"
+      "forces in body axes [N, N, N m]: commanded, allocated, delivered by the\n"
+      "thrusters, wind, wave drift, current and damping, soliton, the inertial terms\n"
+      "(X/Y/N_coriolis: with them the loads sum to M nu'), the external force\n"
+      "(X/Y/N_ext: a MOB's connectors; 0 alone); env_scale (the ramp);\n"
+      "per thruster its thrust, azimuth, command, power and mode; per bus its load,\n"
+      "available power and mode; per position reference its measurement, mode and\n"
+      "voting status; the controller mode, dead reckoning, thrust utilisation, total\n"
+      "power; the named points' NED positions (LF + WF). Mode codes: docs/dp.md.\n"
+      "transitions.jsonl: every mode change (a failure, repair, controller mode, bus\n"
+      "blackout), one JSON object a line:\n"
+      "{\"t\":3600,\"type\":\"Thruster\",\"id\":0,\"name\":\"fp1\",\"from\":...,\"to\":...}.\n"
+      "summary.csv: metric,unit,value,note - after the warm-up: RMS, 95th percentile and\n"
+      "maximum of the radial position and heading errors (samples in transit mode left\n"
+      "out), thrust utilisation, power, bus load; after each failure (note: what failed):\n"
+      "peak error and time to recover; the drive-off.\n"
+      "\n");
   fprintf(out,
           "Outputs are written as NAME.part and renamed when complete; a run that fails\n"
           "(a bad file, a write error, a full disk) leaves none of them, nor a previous\n"
@@ -98,7 +101,7 @@ void run_col(table *t, const char *name, const char *unit) {
 }
 
 void run_col3(table *t, const char *a, const char *b, const char *c, const char *suffix,
-                 const char *u01, const char *u2) {
+              const char *u01, const char *u2) {
   char s[64];
   snprintf(s, sizeof s, "%s%s", a, suffix), run_col(t, s, u01);
   snprintf(s, sizeof s, "%s%s", b, suffix), run_col(t, s, u01);
@@ -114,7 +117,8 @@ void run_build_columns(table *t, const ms_dp_def *dp, const ms_mob_module_def *m
   run_col3(t, "x", "y", "psi", "_hat", "m", "rad");
   run_col3(t, "u", "v", "r", "_hat", "m/s", "rad/s");
   run_col3(t, "X", "Y", "N", "_bias_hat", "N", "N m");
-  run_col(t, "error_north", "m"), run_col(t, "error_east", "m"), run_col(t, "error_radial", "m");
+  run_col(t, "error_north", "m"), run_col(t, "error_east", "m"),
+      run_col(t, "error_radial", "m");
   run_col(t, "error_heading", "rad");
   run_col3(t, "X", "Y", "N", "_cmd", "N", "N m");
   run_col3(t, "X", "Y", "N", "_alloc", "N", "N m");
@@ -160,44 +164,9 @@ void run_build_columns(table *t, const ms_dp_def *dp, const ms_mob_module_def *m
   }
 }
 
-void run_fill_row(table *t, const ms_dp_output *o) {
-  double *r = t->row;
-  int k = 0;
-#define PUT3(a) r[k++] = (a)[0], r[k++] = (a)[1], r[k++] = (a)[2]
-  r[k++] = o->mob.t;
-  PUT3(o->mob.eta);
-  PUT3(o->mob.nu);
-  PUT3(o->eta_ref);
-  PUT3(o->eta_hat);
-  PUT3(o->nu_hat);
-  PUT3(o->b_hat);
-  r[k++] = o->pos_error[0], r[k++] = o->pos_error[1], r[k++] = o->radial_error;
-  r[k++] = o->heading_error;
-  PUT3(o->tau_cmd);
-  PUT3(o->tau_alloc);
-  PUT3(o->tau_thr);
-  PUT3(o->mob.tau_wind);
-  PUT3(o->mob.tau_drift);
-  PUT3(o->mob.tau_current);
-  PUT3(o->mob.tau_soliton);
-  PUT3(o->mob.tau_coriolis);
-  PUT3(o->mob.tau_ext);
-  r[k++] = o->mob.env_scale;
-  for (int i = 0; i < o->n_thrusters; i++) {
-    r[k++] = o->thrust[i], r[k++] = o->azimuth[i], r[k++] = o->thrust_cmd[i];
-    r[k++] = o->power[i], r[k++] = o->thruster_mode[i];
-  }
-  for (int b = 0; b < o->n_buses; b++)
-    r[k++] = o->bus_load[b], r[k++] = o->bus_available[b], r[k++] = o->bus_mode[b];
-  for (int i = 0; i < o->n_posrefs; i++) {
-    r[k++] = o->posref_meas[i][0], r[k++] = o->posref_meas[i][1];
-    r[k++] = o->posref_mode[i], r[k++] = o->posref_status[i];
-  }
-  r[k++] = o->controller_mode, r[k++] = o->dead_reckoning;
-  r[k++] = o->thrust_utilisation, r[k++] = o->power_total;
-  for (int q = 0; q < o->mob.n_points; q++) PUT3(o->mob.point_pos[q]);
-#undef PUT3
-}
+/* The row is the library's (session_internal.h: the Python API writes the same
+ * columns), so the CLI's CSV and the Python tables cannot drift apart. */
+void run_fill_row(table *t, const ms_dp_output *o) { sess_row_dp(t->row, o); }
 
 /* ---------------------------------------------------------------- output files -- */
 
@@ -250,7 +219,8 @@ const char *run_device_name(const ms_dp_def *dp, const char *type, long i) {
   if (!strcmp(type, "Bus")) return i < dp->n_buses ? dp->buses[i].name : NULL;
   if (!strcmp(type, "PosRef")) return i < dp->n_posrefs ? dp->posrefs[i].name : NULL;
   if (!strcmp(type, "Gyro")) return i < dp->n_gyros ? dp->gyros[i].name : NULL;
-  if (!strcmp(type, "WindSensor")) return i < dp->n_wind_sensors ? dp->wind_sensors[i].name : NULL;
+  if (!strcmp(type, "WindSensor"))
+    return i < dp->n_wind_sensors ? dp->wind_sensors[i].name : NULL;
   return NULL;
 }
 
@@ -259,9 +229,12 @@ void run_json_string(FILE *f, const char *s) {
   fputc('"', f);
   for (; *s; s++) {
     unsigned char c = (unsigned char)*s;
-    if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
-    else if (c < 0x20) fprintf(f, "\\u%04x", c);
-    else fputc(c, f);
+    if (c == '"' || c == '\\')
+      fprintf(f, "\\%c", c);
+    else if (c < 0x20)
+      fprintf(f, "\\u%04x", c);
+    else
+      fputc(c, f);
   }
   fputc('"', f);
 }
@@ -358,7 +331,6 @@ int run_parse_args(int argc, char **argv, run_opts *o) {
   return -1; /* go on */
 }
 
-
 /* Everything a run holds, freed in one place. */
 struct run {
   ms_mob_module_def md;
@@ -395,7 +367,8 @@ static int log_mode_change(ms_world *w, const ms_transition_info *info, void *us
   FILE *f = r->tr.f;
   if (info->from_mode == info->to_mode) return 0;
   const char *from = ms_type_mode_name(info->type, info->from_mode);
-  const char *to = info->to_mode == MS_MODE_EXIT ? "exit" : ms_type_mode_name(info->type, info->to_mode);
+  const char *to =
+      info->to_mode == MS_MODE_EXIT ? "exit" : ms_type_mode_name(info->type, info->to_mode);
   const char *type = ms_type_name(info->type);
   const char *name = run_device_name(r->dp, type, info->serial);
   (void)w;
@@ -418,7 +391,8 @@ static int read_inputs(const run_opts *o, run *r) {
   if (ms_mob_module_read(o->module, &r->md, &diags, &err) != MS_OK) goto done;
   const char *dp_path = o->dp ? o->dp : r->md.dp;
   if (!dp_path[0]) {
-    fprintf(stderr, "%s: no `dp` key: the module has no DP system (give --dp FILE)\n", o->module);
+    fprintf(stderr, "%s: no `dp` key: the module has no DP system (give --dp FILE)\n",
+            o->module);
     ms_diags_free(&diags);
     return 0;
   }
@@ -460,9 +434,10 @@ static int write_summary(const run_opts *o, const run *r, const ms_dp_summary *s
          r->ed.name, r->scen->name, ms_world_time(r->w), o->dt, r->ed.seed);
   printf("statistics after a warm-up of %.0f s (excluded):\n", s->warmup);
   if (s->transit_samples > 0)
-    printf("position and heading errors without the %ld samples in transit mode (no station "
-           "keeping)\n",
-           s->transit_samples);
+    printf(
+        "position and heading errors without the %ld samples in transit mode (no station "
+        "keeping)\n",
+        s->transit_samples);
   for (int i = 0; i < n; i++) {
     printf("  %-26s %-4s %12.5g", m[i].name, m[i].unit, m[i].value);
     printf(m[i].note[0] ? "  %s\n" : "\n", m[i].note);
@@ -479,7 +454,6 @@ static int write_summary(const run_opts *o, const run *r, const ms_dp_summary *s
   return ms_cli_out_commit(&f, "run");
 }
 
-
 /* The time loop: step, output, statistics, time series; progress every 10 %. A signal
  * stops it at a step boundary (128 + N), a write error at once (1). */
 static int simulate(const run_opts *o, run *r, ms_dp_handles *h) {
@@ -489,7 +463,8 @@ static int simulate(const run_opts *o, run *r, ms_dp_handles *h) {
   double cpu0 = ms_cli_cpu_now();
   for (long k = 0; k <= n_steps; k++) {
     if (k > 0 && ms_world_step(r->w) != MS_OK) {
-      fprintf(stderr, "mobshift run: at t=%.1f s: %s\n", ms_world_time(r->w), ms_world_error(r->w));
+      fprintf(stderr, "mobshift run: at t=%.1f s: %s\n", ms_world_time(r->w),
+              ms_world_error(r->w));
       return 1;
     }
     if (ms_dp_system_output(r->sys, r->w, h, &out) != MS_OK) {
@@ -600,8 +575,10 @@ int ms_cmd_run(int argc, char **argv) {
   ms_world_set_hooks(r.w, NULL);
   if (rc > 128) { /* interrupted: the complete records are kept, no summary */
     if (ms_cli_out_commit(&r.ts, "run") && ms_cli_out_commit(&r.tr, "run") && o.out)
-      fprintf(stderr, "mobshift run: %s/timeseries.csv and transitions.jsonl hold the run up to "
-              "then; no summary.csv\n", o.out);
+      fprintf(stderr,
+              "mobshift run: %s/timeseries.csv and transitions.jsonl hold the run up to "
+              "then; no summary.csv\n",
+              o.out);
     goto done;
   }
   if (rc != 0) goto done;

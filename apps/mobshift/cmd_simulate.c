@@ -9,6 +9,7 @@
 #include <mobshift/mob.h>
 
 #include "commands.h"
+#include "eval/session_internal.h"
 
 static void simulate_usage(FILE *out) {
   fprintf(out,
@@ -133,25 +134,7 @@ static void build_columns(table *t, const ms_mob_module_def *md, int has_wf) {
 
 static void fill_row(table *t, const ms_mob_output *o) {
   double *r = t->row;
-  int k = 0;
-  r[k++] = o->t;
-  for (int i = 0; i < 3; i++) r[k++] = o->eta[i];
-  for (int i = 0; i < 3; i++) r[k++] = o->nu[i];
-  for (int i = 0; i < 3; i++) r[k++] = o->nu_dot[i];
-  r[k++] = o->wind_speed;
-  r[k++] = o->current_ned[0], r[k++] = o->current_ned[1];
-  const double *f[8] = {o->tau_wind,    o->tau_drift,   o->tau_drift_mean, o->tau_soliton,
-                        o->tau_station, o->tau_current, o->tau_thr, o->tau_coriolis};
-  for (int j = 0; j < 8; j++)
-    for (int i = 0; i < 3; i++) r[k++] = f[j][i];
-  r[k++] = o->zeta;
-  if (o->has_wf)
-    for (int i = 0; i < 6; i++) r[k++] = o->wf.xi[i];
-  for (int q = 0; q < o->n_points; q++) {
-    for (int i = 0; i < 3; i++) r[k++] = o->point_pos[q][i];
-    for (int i = 0; i < 3; i++) r[k++] = o->point_vel[q][i];
-    for (int i = 0; i < 3; i++) r[k++] = o->point_acc[q][i];
-  }
+  sess_row_simulate(r, o); /* the library's row: the Python API's table is the same */
   for (int i = 0; i < t->n; i++) {
     column *c = &t->c[i];
     double x = r[i];
@@ -193,7 +176,6 @@ static void write_summary(FILE *f, const table *t, int csv) {
               col_std(c), c->min, c->max);
   }
 }
-
 
 /* The outputs in --out DIR (a previous run's are removed before a new one writes). */
 static const char *const sim_outputs[] = {"timeseries.csv", "summary.csv"};
@@ -362,8 +344,10 @@ int ms_cmd_simulate(int argc, char **argv) {
     if (ms_cli_signal()) { /* at a step boundary: the complete rows kept, no summary */
       rc = ms_cli_stopped("simulate", ms_world_time(w), k - 1, n_steps);
       if (ms_cli_out_commit(&ts, "simulate") && out_dir)
-        fprintf(stderr, "mobshift simulate: %s/timeseries.csv holds the run up to then; no "
-                "summary.csv\n", out_dir);
+        fprintf(stderr,
+                "mobshift simulate: %s/timeseries.csv holds the run up to then; no "
+                "summary.csv\n",
+                out_dir);
       goto done;
     }
     if (ms_world_step(w) != MS_OK) {
