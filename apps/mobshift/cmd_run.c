@@ -108,60 +108,13 @@ void run_col3(table *t, const char *a, const char *b, const char *c, const char 
   snprintf(s, sizeof s, "%s%s", c, suffix), run_col(t, s, u2);
 }
 
+/* The columns are the library's (sess_cols_dp, what the Python API's tables name), headed
+ * NAME[UNIT]. */
 void run_build_columns(table *t, const ms_dp_def *dp, const ms_mob_module_def *md) {
+  static sess_cols c; /* 40 KB: off the stack; the CLI builds one table at a time */
+  sess_cols_dp(&c, dp, md);
   t->n = 0;
-  run_col(t, "t", "s");
-  run_col3(t, "x", "y", "psi", "", "m", "rad");
-  run_col3(t, "u", "v", "r", "", "m/s", "rad/s");
-  run_col3(t, "x", "y", "psi", "_ref", "m", "rad");
-  run_col3(t, "x", "y", "psi", "_hat", "m", "rad");
-  run_col3(t, "u", "v", "r", "_hat", "m/s", "rad/s");
-  run_col3(t, "X", "Y", "N", "_bias_hat", "N", "N m");
-  run_col(t, "error_north", "m"), run_col(t, "error_east", "m"),
-      run_col(t, "error_radial", "m");
-  run_col(t, "error_heading", "rad");
-  run_col3(t, "X", "Y", "N", "_cmd", "N", "N m");
-  run_col3(t, "X", "Y", "N", "_alloc", "N", "N m");
-  run_col3(t, "X", "Y", "N", "_thr", "N", "N m");
-  run_col3(t, "X", "Y", "N", "_wind", "N", "N m");
-  run_col3(t, "X", "Y", "N", "_drift", "N", "N m");
-  run_col3(t, "X", "Y", "N", "_current", "N", "N m");
-  run_col3(t, "X", "Y", "N", "_soliton", "N", "N m");
-  run_col3(t, "X", "Y", "N", "_coriolis", "N", "N m");
-  run_col3(t, "X", "Y", "N", "_ext", "N", "N m");
-  run_col(t, "env_scale", "-");
-  char s[64];
-  for (int i = 0; i < dp->n_thrusters; i++) {
-    const char *n = dp->thrusters[i].name;
-    snprintf(s, sizeof s, "%s_T", n), run_col(t, s, "N");
-    snprintf(s, sizeof s, "%s_alpha", n), run_col(t, s, "rad");
-    snprintf(s, sizeof s, "%s_T_cmd", n), run_col(t, s, "N");
-    snprintf(s, sizeof s, "%s_P", n), run_col(t, s, "W");
-    snprintf(s, sizeof s, "%s_mode", n), run_col(t, s, "-");
-  }
-  for (int b = 0; b < dp->n_buses; b++) {
-    const char *n = dp->buses[b].name;
-    snprintf(s, sizeof s, "bus_%s_load", n), run_col(t, s, "W");
-    snprintf(s, sizeof s, "bus_%s_available", n), run_col(t, s, "W");
-    snprintf(s, sizeof s, "bus_%s_mode", n), run_col(t, s, "-");
-  }
-  for (int i = 0; i < dp->n_posrefs; i++) {
-    const char *n = dp->posrefs[i].name;
-    snprintf(s, sizeof s, "%s_north", n), run_col(t, s, "m");
-    snprintf(s, sizeof s, "%s_east", n), run_col(t, s, "m");
-    snprintf(s, sizeof s, "%s_mode", n), run_col(t, s, "-");
-    snprintf(s, sizeof s, "%s_vote", n), run_col(t, s, "-");
-  }
-  run_col(t, "controller_mode", "-"), run_col(t, "dead_reckoning", "-");
-  run_col(t, "thrust_utilisation", "-"), run_col(t, "power_total", "W");
-  for (int q = 0; q < md->n_points; q++) {
-    const char *n = md->points[q].name;
-    snprintf(s, sizeof s, "%s_", n);
-    run_col3(t, s, s, s, "", "m", "m");
-    snprintf(t->name[t->n - 3], sizeof t->name[0], "%s_x[m]", n);
-    snprintf(t->name[t->n - 2], sizeof t->name[0], "%s_y[m]", n);
-    snprintf(t->name[t->n - 1], sizeof t->name[0], "%s_z[m]", n);
-  }
+  for (int i = 0; i < c.n; i++) run_col(t, c.name[i], c.unit[i]);
 }
 
 /* The row is the library's (session_internal.h: the Python API writes the same
