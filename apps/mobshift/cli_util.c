@@ -45,8 +45,10 @@ int ms_cli_make_dir(const char *cmd, const char *dir) {
 }
 
 void ms_cli_print_diags(const ms_diags *d, const ms_error *err) {
-  if (d->count == 0) fprintf(stderr, "%s\n", err->message);
-  else ms_diags_print(d, stderr);
+  if (d->count == 0)
+    fprintf(stderr, "%s\n", err->message);
+  else
+    ms_diags_print(d, stderr);
 }
 
 double ms_cli_cpu_now(void) { return (double)clock() / CLOCKS_PER_SEC; }
@@ -67,11 +69,13 @@ static void parts_unlink_all(void) {
     if (parts[i]) unlink(parts[i]);
 }
 
-int ms_cli_path_join(const char *cmd, char *buf, size_t size, const char *dir, const char *name) {
+int ms_cli_path_join(const char *cmd, char *buf, size_t size, const char *dir,
+                     const char *name) {
   int n = snprintf(buf, size, "%s/%s", dir, name);
   if (n < 0 || (size_t)n >= size) {
-    fprintf(stderr, "mobshift %s: output path too long (%zu characters, at most %zu): %.64s...\n",
-            cmd, strlen(dir) + 1 + strlen(name), size - 1, dir);
+    fprintf(stderr,
+            "mobshift %s: output path too long (%zu characters, at most %zu): %.64s...\n", cmd,
+            strlen(dir) + 1 + strlen(name), size - 1, dir);
     return 0;
   }
   return 1;
@@ -86,8 +90,9 @@ int ms_cli_out_open(ms_cli_out *o, const char *cmd, const char *path) {
   }
   size_t n = strlen(path);
   if (n == 0 || n >= sizeof o->path) {
-    fprintf(stderr, "mobshift %s: %s output path (%zu characters, at most %zu): '%.64s%s'\n", cmd,
-            n ? "too long an" : "an empty", n, sizeof o->path - 1, path, n > 64 ? "..." : "");
+    fprintf(stderr, "mobshift %s: %s output path (%zu characters, at most %zu): '%.64s%s'\n",
+            cmd, n ? "too long an" : "an empty", n, sizeof o->path - 1, path,
+            n > 64 ? "..." : "");
     return 0;
   }
   memcpy(o->path, path, n + 1);
@@ -97,7 +102,8 @@ int ms_cli_out_open(ms_cli_out *o, const char *cmd, const char *path) {
      * in place, never replaced by a renamed file */
     o->in_place = 1;
     o->f = fopen(path, "w");
-    if (!o->f) fprintf(stderr, "mobshift %s: cannot write %s: %s\n", cmd, path, strerror(errno));
+    if (!o->f)
+      fprintf(stderr, "mobshift %s: cannot write %s: %s\n", cmd, path, strerror(errno));
     return o->f != NULL;
   }
   snprintf(o->tmp, sizeof o->tmp, "%s.part", o->path);
@@ -208,7 +214,7 @@ int ms_cli_stdout_close(const char *cmd) {
 
 static volatile sig_atomic_t got_signal = 0;
 static volatile sig_atomic_t immediate = 0; /* no step boundary to wait for */
-static const char *(*crash_what)(void); /* names the plug-in running, or NULL */
+static const char *(*crash_what)(void);     /* names the plug-in running, or NULL */
 static char crash_cmd[32];
 
 /* The private temporary directory (ms_cli_tmpdir_make) and the rm command that removes
@@ -248,9 +254,10 @@ static void on_signal(int sig) {
 /* A crash: say what and where, remove the temporary files, then die of the signal. */
 static void on_crash(int sig) {
   const char *p = crash_what ? crash_what() : NULL;
-  const char *what = sig == SIGSEGV ? "segmentation fault" : sig == SIGFPE ? "arithmetic exception"
-                                                         : sig == SIGBUS  ? "bus error"
-                                                                          : "illegal instruction";
+  const char *what = sig == SIGSEGV  ? "segmentation fault"
+                     : sig == SIGFPE ? "arithmetic exception"
+                     : sig == SIGBUS ? "bus error"
+                                     : "illegal instruction";
   char msg[768];
   int n = p ? snprintf(msg, sizeof msg, "mobshift %s: %s inside controller plug-in %s\n",
                        crash_cmd, what, p)
@@ -338,14 +345,17 @@ void ms_cli_tmpdir_remove(void) {
 
 int ms_cli_stopped(const char *cmd, double t, long steps, long n_steps) {
   int sig = (int)got_signal;
-  const char *name = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : sig == SIGHUP ? "SIGHUP"
-                                                                                          : "signal";
+  const char *name = sig == SIGINT    ? "SIGINT"
+                     : sig == SIGTERM ? "SIGTERM"
+                     : sig == SIGHUP  ? "SIGHUP"
+                                      : "signal";
   if (n_steps >= 0)
-    fprintf(stderr, "mobshift %s: stopped by signal %d at t=%.10g s after %ld of %ld steps (%s)\n",
-            cmd, sig, t, steps, n_steps, name);
+    fprintf(stderr,
+            "mobshift %s: stopped by signal %d at t=%.10g s after %ld of %ld steps (%s)\n", cmd,
+            sig, t, steps, n_steps, name);
   else
-    fprintf(stderr, "mobshift %s: stopped by signal %d at t=%.10g s after %ld steps (%s)\n", cmd,
-            sig, t, steps, name);
+    fprintf(stderr, "mobshift %s: stopped by signal %d at t=%.10g s after %ld steps (%s)\n",
+            cmd, sig, t, steps, name);
   return 128 + sig;
 }
 
@@ -387,7 +397,8 @@ int ms_cli_parse_double(const char *cmd, const char *opt, const char *s, double 
   return 1;
 }
 
-int ms_cli_parse_long(const char *cmd, const char *opt, const char *s, long lo, long hi, long *v) {
+int ms_cli_parse_long(const char *cmd, const char *opt, const char *s, long lo, long hi,
+                      long *v) {
   const char *p = s ? s : "";
   int ok = *p != '\0';
   if (*p == '+' || *p == '-') p++;
@@ -396,8 +407,8 @@ int ms_cli_parse_long(const char *cmd, const char *opt, const char *s, long lo, 
   errno = 0;
   long long x = ok ? strtoll(s, NULL, 10) : 0;
   if (!ok || errno == ERANGE || x < lo || x > hi) {
-    fprintf(stderr, "mobshift %s: %s needs a whole number in [%ld, %ld], got '%s'\n", cmd, opt, lo,
-            hi, s ? s : "");
+    fprintf(stderr, "mobshift %s: %s needs a whole number in [%ld, %ld], got '%s'\n", cmd, opt,
+            lo, hi, s ? s : "");
     return 0;
   }
   *v = (long)x;
@@ -532,24 +543,13 @@ int ms_cli_run_helper(const char *cmd, const char *prog, const char *script, int
     }
     if (monotonic_s() - t0 > wall_s) {
       kill_group(pid);
-      fprintf(stderr,
-              "mobshift %s: %s ran past its wall-clock limit of %g s and was killed\n", cmd,
-              prog, wall_s);
+      fprintf(stderr, "mobshift %s: %s ran past its wall-clock limit of %g s and was killed\n",
+              cmd, prog, wall_s);
       return 1;
     }
     struct timespec ts = {0, 10 * 1000 * 1000};
     nanosleep(&ts, NULL);
   }
-}
-
-void ms_cli_file_kind(const char *path, char *kind, size_t n) {
-  kind[0] = '\0';
-  ms_yaml_doc *doc = NULL;
-  if (ms_yaml_doc_open_file(&doc, path, NULL, NULL) != MS_OK) return;
-  const ms_yaml_node *k = ms_yaml_node_lookup(ms_yaml_doc_root(doc), "kind");
-  const char *text = ms_yaml_node_type(k) == MS_YAML_SCALAR ? ms_yaml_node_text(k, NULL) : NULL;
-  if (text) snprintf(kind, n, "%s", text);
-  ms_yaml_doc_close(doc);
 }
 
 /* ------------------------------------------------------------ options -- */

@@ -403,7 +403,7 @@ done:
 static int cross_check(char **files, int n, int max_errors) {
   char(*kinds)[32] = calloc((size_t)n, sizeof *kinds);
   if (!kinds) return 1;
-  for (int i = 0; i < n; i++) ms_cli_file_kind(files[i], kinds[i], sizeof kinds[i]);
+  for (int i = 0; i < n; i++) ms_yaml_file_kind(files[i], kinds[i], sizeof kinds[i]);
   int bad = 0;
   for (int i = 0; i < n; i++) {
     if (strcmp(kinds[i], "scenario")) continue;

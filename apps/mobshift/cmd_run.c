@@ -164,34 +164,6 @@ int run_summary_metrics(const ms_dp_summary *s, metric *m, int cap) {
   return n;
 }
 
-/* The DP file's name of a device the transition log names by type and serial (the
- * index in its list of the DP file); NULL for the other types. */
-const char *run_device_name(const ms_dp_def *dp, const char *type, long i) {
-  if (i < 0) return NULL;
-  if (!strcmp(type, "Thruster")) return i < dp->n_thrusters ? dp->thrusters[i].name : NULL;
-  if (!strcmp(type, "Bus")) return i < dp->n_buses ? dp->buses[i].name : NULL;
-  if (!strcmp(type, "PosRef")) return i < dp->n_posrefs ? dp->posrefs[i].name : NULL;
-  if (!strcmp(type, "Gyro")) return i < dp->n_gyros ? dp->gyros[i].name : NULL;
-  if (!strcmp(type, "WindSensor"))
-    return i < dp->n_wind_sensors ? dp->wind_sensors[i].name : NULL;
-  return NULL;
-}
-
-/* A JSON string body: quotes, backslashes and control characters escaped. */
-void run_json_string(FILE *f, const char *s) {
-  fputc('"', f);
-  for (; *s; s++) {
-    unsigned char c = (unsigned char)*s;
-    if (c == '"' || c == '\\')
-      fprintf(f, "\\%c", c);
-    else if (c < 0x20)
-      fprintf(f, "\\u%04x", c);
-    else
-      fputc(c, f);
-  }
-  fputc('"', f);
-}
-
 typedef struct run run;
 
 /* ---------------------------------------------------------------- command -- */
@@ -297,6 +269,7 @@ struct run {
   ms_dp_metrics *metrics;
   table *tab;
   ms_cli_out ts, tr;
+  sess_log log; /* the transition log's writer (the library's: the Python API's too) */
 };
 
 static void run_free(run *r) {
@@ -310,25 +283,6 @@ static void run_free(run *r) {
   free(r->dp);
   free(r->scen);
   free(r->tab);
-}
-
-/* The transition log: every change of mode (a failure, a repair, a controller mode,
- * a bus blackout) as the kernel's JSON lines with the device's name of the DP file; the
- * per-step self-loops (sampling, estimation, control, allocation) are left out. */
-static int log_mode_change(ms_world *w, const ms_transition_info *info, void *user) {
-  const run *r = user;
-  FILE *f = r->tr.f;
-  if (info->from_mode == info->to_mode) return 0;
-  const char *from = ms_type_mode_name(info->type, info->from_mode);
-  const char *to =
-      info->to_mode == MS_MODE_EXIT ? "exit" : ms_type_mode_name(info->type, info->to_mode);
-  const char *type = ms_type_name(info->type);
-  const char *name = run_device_name(r->dp, type, info->serial);
-  (void)w;
-  fprintf(f, "{\"t\":%.17g,\"type\":\"%s\",\"id\":%ld", info->t, type, info->serial);
-  if (name) fputs(",\"name\":", f), run_json_string(f, name);
-  fprintf(f, ",\"from\":\"%s\",\"to\":\"%s\"}\n", from ? from : "?", to ? to : "?");
-  return 0;
 }
 
 /* Reads the four files; 0 with the messages printed on any error. */
@@ -458,7 +412,7 @@ int ms_cmd_run(int argc, char **argv) {
   int rc = run_parse_args(argc, argv, &o);
   if (rc >= 0) return rc;
   char kind[32];
-  ms_cli_file_kind(o.module, kind, sizeof kind);
+  ms_yaml_file_kind(o.module, kind, sizeof kind);
   if (!strcmp(kind, "mob")) return run_mob(&o);
   if (o.supervisor) {
     fprintf(stderr, "mobshift run: --supervisor: %s is not a MOB file (kind: mob)\n", o.module);
@@ -517,7 +471,8 @@ int ms_cmd_run(int argc, char **argv) {
       goto done;
     run_build_columns(r.tab, r.dp, &r.md);
     run_write_header(r.ts.f, r.tab);
-    ms_hooks hooks = {.after_transition = log_mode_change, .user = &r};
+    r.log = (sess_log){r.tr.f, r.dp, NULL};
+    ms_hooks hooks = {.after_transition = sess_log_mode_change, .user = &r.log};
     ms_world_set_hooks(r.w, &hooks);
   }
   if (ms_world_settle(r.w) != MS_OK) {

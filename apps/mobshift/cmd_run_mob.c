@@ -14,6 +14,7 @@
 
 #include "commands.h"
 #include "run_internal.h"
+#include "eval/session_internal.h"
 
 typedef struct mob_run {
   ms_mb_def mb;
@@ -27,6 +28,7 @@ typedef struct mob_run {
   ms_world *w;
   ms_mb_handles h;
   ms_mb_output *o;
+  sess_log log; /* the transition log's writer (the library's: the Python API's too) */
   int n;
   ms_dp_metrics *metrics[MS_MB_MAX_MODULES];
   table *tab;
@@ -71,8 +73,10 @@ static int read_inputs(const run_opts *o, mob_run *r) {
   ms_diags_free(&diags);
   const char *dp_path = o->dp ? o->dp : r->mb.dp[0] ? r->mb.dp : r->md.dp;
   if (!dp_path[0]) {
-    fprintf(stderr, "%s: no DP system: neither the MOB file nor its module %s has a `dp` key "
-                    "(give --dp FILE)\n", o->module, r->mb.module);
+    fprintf(stderr,
+            "%s: no DP system: neither the MOB file nor its module %s has a `dp` key "
+            "(give --dp FILE)\n",
+            o->module, r->mb.module);
     ms_diags_free(&diags);
     return 0;
   }
@@ -121,61 +125,20 @@ static const char *const joint_header =
 static void joint_row(FILE *f, const ms_mb_output *o, int j, double t) {
   const ms_mb_bridge_output *b = &o->bridge[j];
   const ms_mb_connector_output *c = &o->connector[j];
-  fprintf(f, "%.10g,%d,%d,%d,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%d,%.10g,%.10g,%.10g,%.10g,%.10g,"
-             "%.10g,%.10g,%.10g,%d\n",
+  fprintf(f,
+          "%.10g,%d,%d,%d,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%d,%.10g,%.10g,%.10g,%.10g,%.10g,"
+          "%.10g,%.10g,%.10g,%d\n",
           t, o->mode, b->mode, b->usable, b->within, b->rel[0], b->rel[1], b->rel[2],
           b->rel_heading, b->rel_speed, c->mode, c->force, c->force_ned[0], c->force_ned[1],
           c->extension[0], c->extension[1], o->rel_meas[j][0], o->rel_meas[j][1],
           o->rel_meas[j][2], o->rel_valid[j]);
 }
 
-/* The transition log: every change of mode, with the module or joint it belongs to and
- * the device's name (each module's devices are made in the DP file's order, module
- * after module, so a serial is module * count + index). */
-static int log_mode_change(ms_world *w, const ms_transition_info *info, void *user) {
-  const mob_run *r = user;
-  FILE *f = r->tr.f;
-  (void)w;
-  if (info->from_mode == info->to_mode) return 0;
-  const char *from = ms_type_mode_name(info->type, info->from_mode);
-  const char *to = info->to_mode == MS_MODE_EXIT ? "exit" : ms_type_mode_name(info->type, info->to_mode);
-  const char *type = ms_type_name(info->type);
-  static const struct {
-    const char *type;
-    int per_module; /* 0: one per module; else the DP file's count */
-  } devices[] = {{"Thruster", 1}, {"Bus", 2}, {"PosRef", 3}, {"Gyro", 4}, {"WindSensor", 5},
-                 {"Module", 0},   {"Platform", 0}, {"Controller", 0}, {"DeviceControl", 0}};
-  const int counts[6] = {1, r->dp->n_thrusters, r->dp->n_buses, r->dp->n_posrefs, r->dp->n_gyros,
-                         r->dp->n_wind_sensors};
-  char name[96] = "";
-  for (size_t i = 0; i < sizeof devices / sizeof devices[0]; i++) {
-    if (strcmp(type, devices[i].type)) continue;
-    long per = counts[devices[i].per_module];
-    if (per <= 0 || info->serial < 0) break;
-    long m = info->serial / per, idx = info->serial % per;
-    if (m >= r->n) break;
-    const char *dev = devices[i].per_module ? run_device_name(r->dp, type, idx) : NULL;
-    snprintf(name, sizeof name, "%s%s%s", r->mb.modules[m].name, dev ? "." : "", dev ? dev : "");
-  }
-  if (!strcmp(type, "Bridge") || !strcmp(type, "Connector") || !strcmp(type, "RelSensor"))
-    snprintf(name, sizeof name, "%s_%ld", !strcmp(type, "Bridge") ? "bridge"
-                                          : !strcmp(type, "Connector") ? "connector" : "relpos",
-             info->serial + 1);
-  fprintf(f, "{\"t\":%.17g,\"type\":", info->t);
-  run_json_string(f, type);
-  fprintf(f, ",\"id\":%ld", info->serial);
-  if (name[0]) fputs(",\"name\":", f), run_json_string(f, name);
-  fputs(",\"from\":", f), run_json_string(f, from ? from : "?");
-  fputs(",\"to\":", f), run_json_string(f, to ? to : "?");
-  fputs("}\n", f);
-  return 0;
-}
-
-/* Every output this run may write in DIR (for the removal of a previous run's). */
 /* Every output this run may write in DIR (for the removal of a previous run's). */
 static int output_names(const mob_run *r, char names[][48]) {
   int n = 0;
-  for (int k = 0; k < r->n; k++) snprintf(names[n++], 48, "module_%s.csv", r->mb.modules[k].name);
+  for (int k = 0; k < r->n; k++)
+    snprintf(names[n++], 48, "module_%s.csv", r->mb.modules[k].name);
   for (int j = 1; j <= MS_MB_MAX_JOINTS; j++) snprintf(names[n++], 48, "bridge_%d.csv", j);
   snprintf(names[n++], 48, "transitions.jsonl");
   snprintf(names[n++], 48, "summary.csv");
@@ -227,12 +190,14 @@ static const char *mob_note(const char *name) {
   static const struct {
     const char *suffix, *note;
   } notes[] = {
-      {"air_ops_uptime", "every bridge between modules in the MOB usable and the runway within its limits"},
+      {"air_ops_uptime",
+       "every bridge between modules in the MOB usable and the runway within its limits"},
       {"assembled_fraction", "supervisor assembled or degraded"},
       {"usable_fraction", "lowered (usable) over the whole time"},
       {"rel_error_rms", "true pose in its leader's axes minus its slot, while in the MOB"},
       {"rel_error_max", "true pose in its leader's axes minus its slot, while in the MOB"},
-      {"rel_heading_error_max", "true pose in its leader's axes minus its slot, while in the MOB"},
+      {"rel_heading_error_max",
+       "true pose in its leader's axes minus its slot, while in the MOB"},
       {"broken", "1: it broke"},
   };
   size_t n = strlen(name);
@@ -277,7 +242,8 @@ static int write_summary(const run_opts *o, mob_run *r) {
       printf("  %-34s %-4s %12.5g", m[i].name, m[i].unit, m[i].value);
       printf(m[i].note[0] ? "  %s\n" : "\n", m[i].note);
       if (f.f) {
-        fprintf(f.f, "%s.%s,%s,%.10g,", r->mb.modules[k].name, m[i].name, m[i].unit, m[i].value);
+        fprintf(f.f, "%s.%s,%s,%.10g,", r->mb.modules[k].name, m[i].name, m[i].unit,
+                m[i].value);
         run_csv_field(f.f, m[i].note);
         fputc('\n', f.f);
       }
@@ -297,7 +263,8 @@ static int time_loop(const run_opts *o, mob_run *r) {
   double cpu0 = ms_cli_cpu_now();
   for (long k = 0; k <= o->n_steps; k++) {
     if (k > 0 && ms_world_step(r->w) != MS_OK) {
-      fprintf(stderr, "mobshift run: at t=%.1f s: %s\n", ms_world_time(r->w), ms_world_error(r->w));
+      fprintf(stderr, "mobshift run: at t=%.1f s: %s\n", ms_world_time(r->w),
+              ms_world_error(r->w));
       return 1;
     }
     if (ms_mb_system_output(r->sys, r->w, &r->h, r->o) != MS_OK) {
@@ -346,8 +313,10 @@ int run_mob(const run_opts *o) {
   ms_eval_mob_stats_init(&r.stats, r.n, o->warmup, o->dt);
   if (o->seed >= 0) r.ed.seed = (int)o->seed;
   if (!(o->warmup < o->duration)) {
-    fprintf(stderr, "mobshift run: the warm-up (%g s) is not shorter than --duration (%g s): "
-                    "no sample would be counted\n", o->warmup, o->duration);
+    fprintf(stderr,
+            "mobshift run: the warm-up (%g s) is not shorter than --duration (%g s): "
+            "no sample would be counted\n",
+            o->warmup, o->duration);
     rc = 2;
     goto done;
   }
@@ -363,7 +332,8 @@ int run_mob(const run_opts *o) {
       fprintf(stderr, "%s\n", err.message);
       goto done;
     }
-    run_mark_events(r.scen, r.dp, (double)o->n_steps * o->dt, r.metrics[k], r.mb.modules[k].name);
+    run_mark_events(r.scen, r.dp, (double)o->n_steps * o->dt, r.metrics[k],
+                    r.mb.modules[k].name);
   }
   ms_world_def wd = ms_mb_system_world_def(r.sys, (uint64_t)r.ed.seed);
   r.w = ms_world_create(ms_mb_system_model(r.sys), &wd, &err);
@@ -373,7 +343,8 @@ int run_mob(const run_opts *o) {
   }
   if (o->out) {
     if (!open_outputs(o, &r)) goto done;
-    ms_hooks hooks = {.after_transition = log_mode_change, .user = &r};
+    r.log = (sess_log){r.tr.f, r.dp, &r.mb};
+    ms_hooks hooks = {.after_transition = sess_log_mode_change, .user = &r.log};
     ms_world_set_hooks(r.w, &hooks);
   }
   if (ms_world_settle(r.w) != MS_OK) {

@@ -62,8 +62,8 @@ double ms_cli_cpu_now(void);
 /* An output file written under PATH.part and renamed to PATH when complete, so a failed
  * or interrupted run never leaves a half file that looks whole; "-" is standard output
  * and an existing device, FIFO or symbolic link (/dev/null, /dev/full, /dev/stderr) is
- * written in place (checked at commit, never replaced). The signal and crash handlers remove every
- * PATH.part still open. */
+ * written in place (checked at commit, never replaced). The signal and crash handlers remove
+ * every PATH.part still open. */
 typedef struct ms_cli_out {
   FILE *f; /* NULL when not open */
   int is_stdout;
@@ -74,7 +74,8 @@ typedef struct ms_cli_out {
 } ms_cli_out;
 
 /* dir/name into buf; 0 with a message when it does not fit (never truncated). */
-int ms_cli_path_join(const char *cmd, char *buf, size_t size, const char *dir, const char *name);
+int ms_cli_path_join(const char *cmd, char *buf, size_t size, const char *dir,
+                     const char *name);
 /* Opens path ("-": stdout) for writing; 0 with a message (path too long, cannot write). */
 int ms_cli_out_open(ms_cli_out *o, const char *cmd, const char *path);
 /* Opens dir/name. */
@@ -111,10 +112,6 @@ void ms_cli_tmpdir_remove(void);
  * and returns the exit status 128 + N. */
 int ms_cli_stopped(const char *cmd, double t, long steps, long n_steps);
 
-/* The `kind:` a configuration file declares into kind ("" when unreadable or none; the
- * file's reader says why later). */
-void ms_cli_file_kind(const char *path, char *kind, size_t n);
-
 /* A helper program (gnuplot) run as `PROG SCRIPT`: standard input /dev/null, standard
  * output into out_fd (-1: into err_path), standard error into err_path (NULL:
  * /dev/null); in a process group of its own that is killed whole at wall_s seconds, on a
@@ -147,14 +144,14 @@ enum {
 
 /* The state of one walk over a command's arguments. */
 typedef struct ms_cli_args {
-  const char *cmd;         /* for messages: "run", "plan run" */
-  int argc;                /* argv[0] is the command's name, not read */
+  const char *cmd; /* for messages: "run", "plan run" */
+  int argc;        /* argv[0] is the command's name, not read */
   char **argv;
-  const ms_cli_opt *opts;  /* the table, ended by an entry whose name is NULL */
-  int next;                /* the index of the next argument */
-  int options_done;        /* after "--": only positional arguments */
-  const char *value;       /* the option's value, or the positional argument */
-  const char *opt;         /* the option's canonical name (for messages), or NULL */
+  const ms_cli_opt *opts; /* the table, ended by an entry whose name is NULL */
+  int next;               /* the index of the next argument */
+  int options_done;       /* after "--": only positional arguments */
+  const char *value;      /* the option's value, or the positional argument */
+  const char *opt;        /* the option's canonical name (for messages), or NULL */
 } ms_cli_args;
 
 /* Starts a walk over argv[1..argc-1] with the options in opts (NULL-name terminated). */
@@ -178,7 +175,8 @@ int ms_cli_out_dir_ok(const char *cmd, const char *opt, const char *dir);
  * finite, not overflowing or underflowing; 0 with a message naming cmd and opt. */
 int ms_cli_parse_double(const char *cmd, const char *opt, const char *s, double *v);
 /* A decimal integer in [lo, hi] (overflow is out of range). */
-int ms_cli_parse_long(const char *cmd, const char *opt, const char *s, long lo, long hi, long *v);
+int ms_cli_parse_long(const char *cmd, const char *opt, const char *s, long lo, long hi,
+                      long *v);
 /* A duration (3h, 10min, 1h30min, 600s, 0.5) in [0, MS_CLI_MAX_TIME] s, > 0 if positive. */
 int ms_cli_parse_duration(const char *cmd, const char *opt, const char *s, int positive,
                           double *v);

@@ -36,9 +36,6 @@ typedef struct metric {
 
 /* The summary rows of one module's statistics; returns their count (at most cap). */
 int run_summary_metrics(const ms_dp_summary *s, metric *m, int cap);
-/* The DP file's name of a device by type and serial, NULL for other types. */
-const char *run_device_name(const ms_dp_def *dp, const char *type, long i);
-void run_json_string(FILE *f, const char *s);
 void run_csv_field(FILE *f, const char *s);
 /* Marks the scenario's failures up to t_end as events of the statistics m; module:
  * only the commands for that module of a MOB (NULL: every command). */

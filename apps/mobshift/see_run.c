@@ -143,7 +143,7 @@ static void order_modules(see_run *r) {
 
 static int read_model(const char *model, see_run *r, ms_diags *diags, ms_error *err) {
   char kind[32];
-  ms_cli_file_kind(model, kind, sizeof kind);
+  ms_yaml_file_kind(model, kind, sizeof kind);
   const char *module = model, *dp = NULL;
   if (!strcmp(kind, "mob")) {
     r->mb = ms_mb_def_default();

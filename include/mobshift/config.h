@@ -99,6 +99,9 @@ typedef enum ms_yaml_type {
  * null. diags and err may be NULL. */
 ms_status ms_yaml_doc_open_file(ms_yaml_doc **out, const char *path, ms_diags *diags,
                                 ms_error *err);
+/* The top-level `kind:` of the YAML file at path into kind (n bytes); "" when the file
+ * does not read or has no scalar `kind`. */
+void ms_yaml_file_kind(const char *path, char *kind, size_t n);
 /* As ms_yaml_doc_open_file, from len bytes of buf; name is used in messages and as the
  * base of relative paths. The bytes are copied. */
 ms_status ms_yaml_doc_open_buffer(ms_yaml_doc **out, const char *name, const char *buf,

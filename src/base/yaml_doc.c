@@ -41,8 +41,8 @@ typedef struct builder {
   int depth;
   anchor *anchors;
   size_t n_anchors, cap_anchors;
-  size_t *slots; /* hash index of anchors: 1 + index into anchors, 0 = empty */
-  size_t n_slots; /* a power of two, at least twice n_anchors */
+  size_t *slots;           /* hash index of anchors: 1 + index into anchors, 0 = empty */
+  size_t n_slots;          /* a power of two, at least twice n_anchors */
   int last_line, last_col; /* 1-based end of the last positioned event */
   bool failed;
   bool nomem;
@@ -166,7 +166,8 @@ static void anchor_register(builder *b, char *name, struct ms_yaml_node *n) {
     free(b->slots);
     b->slots = slots;
     b->n_slots = ns;
-    for (size_t i = 0; i < b->n_anchors; i++) b->slots[anchor_slot(b, b->anchors[i].name)] = i + 1;
+    for (size_t i = 0; i < b->n_anchors; i++)
+      b->slots[anchor_slot(b, b->anchors[i].name)] = i + 1;
     return;
   }
   b->slots[anchor_slot(b, name)] = b->n_anchors;
@@ -729,4 +730,15 @@ ms_status ms_yaml_node_error(const ms_yaml_doc *doc, const ms_yaml_node *node, m
   if (node && node->line > 0)
     return ms_error_set_at(err, status, file, node->line, node->col, "%s", msg);
   return ms_error_set(err, status, "%s: %s", file, msg);
+}
+
+void ms_yaml_file_kind(const char *path, char *kind, size_t n) {
+  if (!kind || n == 0) return;
+  kind[0] = '\0';
+  ms_yaml_doc *doc = NULL;
+  if (!path || ms_yaml_doc_open_file(&doc, path, NULL, NULL) != MS_OK) return;
+  const ms_yaml_node *k = ms_yaml_node_lookup(ms_yaml_doc_root(doc), "kind");
+  const char *text = ms_yaml_node_type(k) == MS_YAML_SCALAR ? ms_yaml_node_text(k, NULL) : NULL;
+  if (text) snprintf(kind, n, "%s", text);
+  ms_yaml_doc_close(doc);
 }

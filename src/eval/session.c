@@ -103,17 +103,6 @@ ms_status sess_error_from_diags(ms_session_error *err, const ms_diags *d, const 
 
 /* ------------------------------------------------------------------- files -- */
 
-/* The `kind:` of a YAML file ("" when it has none or does not read). */
-static void file_kind(const char *path, char *kind, size_t n) {
-  kind[0] = '\0';
-  ms_yaml_doc *doc = NULL;
-  if (ms_yaml_doc_open_file(&doc, path, NULL, NULL) != MS_OK) return;
-  const ms_yaml_node *k = ms_yaml_node_lookup(ms_yaml_doc_root(doc), "kind");
-  const char *text = ms_yaml_node_type(k) == MS_YAML_SCALAR ? ms_yaml_node_text(k, NULL) : NULL;
-  if (text) snprintf(kind, n, "%s", text);
-  ms_yaml_doc_close(doc);
-}
-
 /* Allocates the definition of f's kind with its defaults and reads it. */
 static ms_status file_load(ms_session_file *f, ms_diags *d, ms_error *e) {
   const char *k = f->kind, *p = f->path;
@@ -146,7 +135,7 @@ ms_status ms_session_file_read(const char *path, const char *kind, ms_session_fi
   if (kind)
     snprintf(f->kind, sizeof f->kind, "%s", kind);
   else
-    file_kind(path, f->kind, sizeof f->kind);
+    ms_yaml_file_kind(path, f->kind, sizeof f->kind);
   if (!f->kind[0]) snprintf(f->kind, sizeof f->kind, "module"); /* its reader says why */
   ms_diags d;
   ms_diags_init(&d, 0);
