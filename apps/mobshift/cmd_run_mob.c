@@ -185,29 +185,6 @@ static int commit_outputs(mob_run *r) {
 
 /* --------------------------------------------------------- statistics -- */
 
-/* The note the summary gives a MOB metric, by the end of its name. */
-static const char *mob_note(const char *name) {
-  static const struct {
-    const char *suffix, *note;
-  } notes[] = {
-      {"air_ops_uptime",
-       "every bridge between modules in the MOB usable and the runway within its limits"},
-      {"assembled_fraction", "supervisor assembled or degraded"},
-      {"usable_fraction", "lowered (usable) over the whole time"},
-      {"rel_error_rms", "true pose in its leader's axes minus its slot, while in the MOB"},
-      {"rel_error_max", "true pose in its leader's axes minus its slot, while in the MOB"},
-      {"rel_heading_error_max",
-       "true pose in its leader's axes minus its slot, while in the MOB"},
-      {"broken", "1: it broke"},
-  };
-  size_t n = strlen(name);
-  for (size_t i = 0; i < sizeof notes / sizeof notes[0]; i++) {
-    size_t k = strlen(notes[i].suffix);
-    if (n >= k && !strcmp(name + n - k, notes[i].suffix)) return notes[i].note;
-  }
-  return strncmp(name, "bridge_", 7) == 0 && strstr(name, "_max") ? "while deployed" : "";
-}
-
 static int write_summary(const run_opts *o, mob_run *r) {
   printf("%s: %d modules on DP in %s, scenario '%s': %.0f s simulated, dt %g s, seed %d\n",
          r->mb.name, r->n, r->ed.name, r->scen->name, ms_world_time(r->w), o->dt, r->ed.seed);
@@ -222,7 +199,7 @@ static int write_summary(const run_opts *o, mob_run *r) {
   ms_eval_mob_stats_metrics(&r->stats, &r->mb, r->res);
   for (int i = 0; i < r->res->n_metrics; i++) {
     const ms_eval_metric *m = &r->res->metrics[i];
-    const char *note = mob_note(m->name);
+    const char *note = sess_mob_note(m->name);
     printf("  %-34s %-4s %12.5g", m->name, m->unit, m->value);
     printf(note[0] ? "  %s\n" : "\n", note);
     if (f.f) {

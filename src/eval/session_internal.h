@@ -152,6 +152,8 @@ typedef struct sess_log {
   const ms_mb_def *mb;
 } sess_log;
 
+/* The note the summary gives a MOB metric, by the end of its name ("" for none). */
+const char *sess_mob_note(const char *name);
 /* The after-transition hook writing log (user): every change of mode, one JSON line. */
 int sess_log_mode_change(ms_world *w, const ms_transition_info *info, void *user);
 

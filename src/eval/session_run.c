@@ -283,8 +283,7 @@ static ms_status module_summary(ms_session_result *r, const ms_session_world *s,
   return dp_summary(r, &sum, NULL, out, 26);
 }
 
-/* The note a MOB metric gets, by the end of its name (cmd_run_mob.c's mob_note). */
-static const char *mob_note(const char *name) {
+const char *sess_mob_note(const char *name) {
   static const struct {
     const char *suffix, *note;
   } notes[] = {
@@ -321,7 +320,7 @@ static ms_status mob_summary(ms_session_result *r, const ms_session_world *s,
   ms_status st = MS_OK;
   for (int i = 0; i < res->n_metrics && st == MS_OK; i++) {
     const ms_eval_metric *m = &res->metrics[i];
-    const char *note = mob_note(m->name);
+    const char *note = sess_mob_note(m->name);
     fprintf(out, "  %-34s %-4s %12.5g", m->name, m->unit, m->value);
     fprintf(out, note[0] ? "  %s\n" : "\n", note);
     st = sess_result_summary(r, m->name, m->unit, note, &m->value);
