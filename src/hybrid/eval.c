@@ -500,10 +500,6 @@ ms_status hy_apply_writes(ms_world *w) {
     const hy_write *wr = &w->wq[i];
     hy_comp *p = hy_comp_of(w, wr->c);
     if (!p) continue; /* destroyed meanwhile */
-    if (p->quiet == w->quiet_epoch) { /* its guards may read what changes */
-      p->quiet = 0;
-      w->quiet_prefix = 0; /* it may be among the first */
-    }
     const hy_var *v = hy_var_of(p->type, wr->var);
     switch (wr->op) {
       case HY_W_NUM: {

@@ -179,8 +179,6 @@ typedef struct hy_comp {
   int32_t instant_n; /* transitions in the current discrete phase (0 between phases) */
   uint32_t ninsets;  /* insertions into sets so far: 0 means it is in none (no scan) */
   uint64_t seq;      /* creation number in the world: the order of `order` */
-  uint32_t quiet;    /* == w->quiet_epoch: no edge of its mode can fire until a write to
-                        it (discrete.c, sweep restart) */
   uint32_t creator98; /* slot of the component whose creation created it, or 0 (the
                          1998 order's sweep position, discrete.c) */
   /* The 1998 sweep's memory of this component's last visit (discrete.c, sweep98). */
@@ -402,8 +400,6 @@ struct ms_world {
   unsigned nrecent;
   long instant_count;      /* component transitions in the current discrete phase */
   size_t instant_live;     /* most components live at once in the phase (its bound) */
-  uint32_t quiet_epoch;    /* hy_comp.quiet marks equal to it hold (0: none yet) */
-  size_t quiet_prefix;     /* the first this many of `order` are quiet (discrete.c) */
   hy_list instant_touched; /* slots with instant_n > 0, reset when the phase ends */
   uint32_t instant_over;   /* slot past max_transitions_per_instant, or 0 */
 

@@ -206,7 +206,6 @@ ms_status hy_comp_create(ms_world *w, const ms_type *tc, uint32_t *slot_out) {
   if (hy_list_push(&w->order, slot) || hy_list_push(&w->by_type[t->id], slot))
     return hy_fail(w, MS_ERR_NOMEM, "out of memory creating %s", t->name);
   w->nlive++;
-  p->quiet = 0;
   active_append(w, slot);
   hy_refs_created(w, slot);
   w->inds_dirty = true;
@@ -793,8 +792,6 @@ ms_status ms_world_set(ms_world *w, ms_cid c, int var, double value) {
     return MS_ERR_TYPE;
   }
   w->inds_dirty = true;
-  if (++w->quiet_epoch == 0) w->quiet_epoch = 1; /* (discrete.c) */
-  w->quiet_prefix = 0;
   hy_bump_stamp(w);
   return MS_OK;
 }
@@ -828,8 +825,6 @@ ms_status ms_world_connect(ms_world *w, ms_cid dst, int input_var, ms_cid src, i
   if (!v || v->conn < 0 || !sv || (sv->cat != HY_CAT_X && sv->cat != HY_CAT_D))
     return MS_ERR_TYPE;
   w->cn[p->coff + (size_t)v->conn] = (hy_conn){src, src_var};
-  if (++w->quiet_epoch == 0) w->quiet_epoch = 1;
-  w->quiet_prefix = 0;
   hy_bump_stamp(w);
   return MS_OK;
 }
