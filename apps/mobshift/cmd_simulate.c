@@ -84,52 +84,13 @@ static void col_add(table *t, const char *name, const char *unit) {
   c->n = 0, c->mean = 0, c->m2 = 0, c->min = INFINITY, c->max = -INFINITY;
 }
 
-static void cols3(table *t, const char *a, const char *b, const char *c, const char *suffix,
-                  const char *u01, const char *u2) {
-  char s[48];
-  snprintf(s, sizeof s, "%s%s", a, suffix), col_add(t, s, u01);
-  snprintf(s, sizeof s, "%s%s", b, suffix), col_add(t, s, u01);
-  snprintf(s, sizeof s, "%s%s", c, suffix), col_add(t, s, u2);
-}
-
+/* The columns are the library's (sess_cols_simulate: the Python API's), each with its
+ * running statistics. */
 static void build_columns(table *t, const ms_mob_module_def *md, int has_wf) {
+  static sess_cols c; /* 40 KB: off the stack */
+  sess_cols_simulate(&c, md, has_wf);
   t->n = 0;
-  col_add(t, "t", "s");
-  col_add(t, "x", "m"), col_add(t, "y", "m"), col_add(t, "psi", "rad");
-  col_add(t, "u", "m/s"), col_add(t, "v", "m/s"), col_add(t, "r", "rad/s");
-  col_add(t, "u_dot", "m/s^2"), col_add(t, "v_dot", "m/s^2"), col_add(t, "r_dot", "rad/s^2");
-  col_add(t, "wind_speed", "m/s");
-  col_add(t, "current_x", "m/s"), col_add(t, "current_y", "m/s");
-  cols3(t, "X", "Y", "N", "_wind", "N", "N m");
-  cols3(t, "X", "Y", "N", "_drift", "N", "N m");
-  cols3(t, "X", "Y", "N", "_drift_mean", "N", "N m");
-  cols3(t, "X", "Y", "N", "_soliton", "N", "N m");
-  cols3(t, "X", "Y", "N", "_station", "N", "N m");
-  cols3(t, "X", "Y", "N", "_current", "N", "N m");
-  cols3(t, "X", "Y", "N", "_thr", "N", "N m");
-  cols3(t, "X", "Y", "N", "_coriolis", "N", "N m");
-  col_add(t, "zeta", "m");
-  if (has_wf) {
-    cols3(t, "surge", "sway", "heave", "_wf", "m", "m");
-    cols3(t, "roll", "pitch", "yaw", "_wf", "rad", "rad");
-  }
-  for (int q = 0; q < md->n_points; q++) {
-    char b[48];
-    const char *nm = md->points[q].name;
-    snprintf(b, sizeof b, "%s_", nm);
-    cols3(t, b, b, b, "", "m", "m");
-    snprintf(t->c[t->n - 3].name, 48, "%s_x", nm);
-    snprintf(t->c[t->n - 2].name, 48, "%s_y", nm);
-    snprintf(t->c[t->n - 1].name, 48, "%s_z", nm);
-    cols3(t, b, b, b, "", "m/s", "m/s");
-    snprintf(t->c[t->n - 3].name, 48, "%s_vx", nm);
-    snprintf(t->c[t->n - 2].name, 48, "%s_vy", nm);
-    snprintf(t->c[t->n - 1].name, 48, "%s_vz", nm);
-    cols3(t, b, b, b, "", "m/s^2", "m/s^2");
-    snprintf(t->c[t->n - 3].name, 48, "%s_ax", nm);
-    snprintf(t->c[t->n - 2].name, 48, "%s_ay", nm);
-    snprintf(t->c[t->n - 1].name, 48, "%s_az", nm);
-  }
+  for (int i = 0; i < c.n && i < SIM_MAX_COLS; i++) col_add(t, c.name[i], c.unit[i]);
 }
 
 static void fill_row(table *t, const ms_mob_output *o) {
